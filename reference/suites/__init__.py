@@ -1,0 +1,1 @@
+"""Golden-vector suites: each module lists SUITES (see reference.golden)."""

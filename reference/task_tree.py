@@ -1,0 +1,356 @@
+"""TTA* task tree: Algorithms 1-3 of the paper (Sec. III-A), line for line.
+
+    construct(plans)                                    Alg. 1  Task Tree Construct, FindMatch
+    expand(root, is_failure_prone, propose_alternatives) Alg. 2  Task Tree Expansion, FindFailures
+    execute(root, run_subtask)                           Alg. 3  Recursive Execution with Backtracking
+
+The tree is a first-child / next-sibling tree, as in the pseudo-code. The module
+knows no world and no LLM: Alg. 2's ``IsFailureProne`` and ``LLM.Generate`` and
+Alg. 3's ``AStarExecute`` are callables passed in. Comments ``# l.N`` mark the
+pseudo-code line a statement implements. Decisions the paper leaves open are
+numbered D1-D5 here and explained in docs/spec-notes.md.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, field
+from enum import Enum
+
+Plan = Sequence[str]  # one planner's subtask sequence, e.g. ["Navigate(kitchen)", "Acquire(plate, fridge)"]
+
+
+class TaskTreeError(ValueError):
+    """Malformed input to the task-tree algorithms; the message names the offending item."""
+
+
+class Status(str, Enum):
+    SUCCESS = "SUCCESS"
+    FAILURE = "FAILURE"
+
+
+@dataclass(eq=False)  # identity semantics: two nodes with the same text are different nodes
+class Node:
+    """A task-tree node (Alg. 1 l.2, l.8). The root's subtask is None (D1)."""
+
+    subtask: str | None
+    parent: Node | None = field(default=None, repr=False)
+    first_child: Node | None = field(default=None, repr=False)
+    next_sibling: Node | None = field(default=None, repr=False)
+
+    @property
+    def is_leaf(self) -> bool:
+        return self.first_child is None
+
+    def children(self) -> Iterator[Node]:
+        child = self.first_child
+        while child is not None:
+            yield child
+            child = child.next_sibling
+
+    def __repr__(self) -> str:
+        return f"Node({self.subtask!r})"
+
+
+def add_child(parent: Node, child: Node) -> None:
+    """Alg. 1 l.9 AddChild: append ``child`` as the last child, so child order is order of first appearance."""
+    child.parent = parent
+    if parent.first_child is None:
+        parent.first_child = child
+        return
+    last = parent.first_child
+    while last.next_sibling is not None:
+        last = last.next_sibling
+    last.next_sibling = child
+
+
+# --------------------------------------------------------------------------- Alg. 1
+
+
+def construct(plans: Sequence[Plan]) -> Node:
+    """TTA* Alg. 1 l.1-17 CONSTRUCT: merge plan proposals into one task tree.
+
+    Nodes with the same parent and the same subtask text are merged (exact string
+    equality, D5: normalising texts is the plan parser's job). An empty plan list
+    gives a root that is a leaf (D1).
+    """
+    validate_plans(plans, "plans")
+    root_node = Node(None)  # l.2
+    for plan in plans:  # l.3
+        current_node = root_node  # l.4
+        for subtask in plan:  # l.5
+            match = find_match(current_node, subtask)  # l.6
+            if match is None:  # l.7
+                new_child = Node(subtask)  # l.8
+                add_child(current_node, new_child)  # l.9
+                current_node = new_child  # l.10
+            else:
+                current_node = match  # l.12
+    return root_node  # l.16
+
+
+def find_match(parent_node: Node, subtask: str) -> Node | None:
+    """TTA* Alg. 1 l.18-27 FINDMATCH: the child of ``parent_node`` whose subtask equals ``subtask``."""
+    child_node = parent_node.first_child  # l.19
+    while child_node is not None:  # l.20
+        if child_node.subtask == subtask:  # l.21
+            return child_node  # l.22
+        child_node = child_node.next_sibling  # l.24
+    return None  # l.26
+
+
+# --------------------------------------------------------------------------- Alg. 2
+
+
+def expand(
+    root_node: Node,
+    is_failure_prone: Callable[[str], bool],
+    propose_alternatives: Callable[[Node], Sequence[Plan]],
+) -> Node:
+    """TTA* Alg. 2 l.1-14 EXPAND: give every failure-prone node alternative branches as right siblings.
+
+    ``is_failure_prone(subtask)`` is the paper's action-type rule and
+    ``propose_alternatives(target)`` its ``LLM.Generate(target_node)``: it returns
+    alternative plans, each the rest of the task from the target's position on.
+    All targets are collected before anything is inserted, so inserted branches
+    are never expanded (D4). Each alternative becomes a chain inserted right of
+    the previously inserted one. An alternative is skipped when it is empty or its
+    first subtask equals that of the target or of a node that is by then one of
+    the target's siblings, so siblings keep distinct subtasks (D4).
+    """
+    validate_tree(root_node)
+    failure_nodes: list[Node] = []  # l.2
+    find_failures(root_node, failure_nodes, is_failure_prone)  # l.3
+    for target_node in failure_nodes:  # l.4
+        alt_plan_list = propose_alternatives(target_node)  # l.5
+        validate_plans(alt_plan_list, f"alternatives for {target_node.subtask!r}")
+        current_node = target_node  # l.6
+        for plan in alt_plan_list:  # l.7
+            if not plan or _sibling_subtask_taken(target_node, plan[0]):
+                continue  # D4: a duplicate branch would break FindMatch's distinct-siblings invariant
+            new_node = construct_branch(plan)  # l.8
+            insert_sibling(current_node, new_node)  # l.9
+            current_node = new_node  # l.10
+    return root_node  # l.13
+
+
+def find_failures(node: Node | None, found: list[Node], is_failure_prone: Callable[[str], bool]) -> None:
+    """TTA* Alg. 2 l.15-23 FINDFAILURES: append failure-prone nodes in pre-order.
+
+    Written with an explicit stack rather than the paper's two recursive calls
+    (l.21 first_child, l.22 next_sibling) so long sibling chains cannot exhaust
+    Python's recursion limit; the visiting order is the same.
+    """
+    stack = [node]
+    while stack:
+        node = stack.pop()
+        if node is None:  # l.16
+            continue
+        if node.subtask is not None and is_failure_prone(node.subtask):  # l.18 (the root has no subtask)
+            found.append(node)  # l.19
+        stack.append(node.next_sibling)  # l.22, pushed first so that l.21 runs first
+        stack.append(node.first_child)  # l.21
+
+
+def construct_branch(plan: Plan) -> Node:
+    """TTA* Alg. 2 l.8 ConstructBranch: the plan as a chain, each subtask the first child of the previous.
+
+    Returns the chain's head; an empty plan has no branch (callers skip it).
+    """
+    if not plan:
+        raise TaskTreeError("construct_branch: the plan is empty")
+    head = Node(plan[0])
+    tail = head
+    for subtask in plan[1:]:
+        child = Node(subtask)
+        add_child(tail, child)
+        tail = child
+    return head
+
+
+def insert_sibling(node: Node, new_node: Node) -> None:
+    """TTA* Alg. 2 l.9 InsertSibling: make ``new_node`` the immediate right sibling of ``node``."""
+    new_node.parent = node.parent
+    new_node.next_sibling = node.next_sibling
+    node.next_sibling = new_node
+
+
+def _sibling_subtask_taken(target: Node, subtask: str) -> bool:
+    parent = target.parent
+    assert parent is not None, "the root is never a target"
+    return any(sibling.subtask == subtask for sibling in parent.children())
+
+
+def subtask_type(subtask: str) -> str:
+    """The action type of a subtask: the text before its first '(', stripped (D5).
+
+    ``subtask_type("Acquire(plate, fridge)") == "Acquire"``; a text without '(' is its own type.
+    """
+    return subtask.split("(", 1)[0].strip()
+
+
+def leftmost_path(node: Node) -> list[str]:
+    """The subtasks below ``node`` along first children: the default continuation of its branch."""
+    path = []
+    child = node.first_child
+    while child is not None:
+        path.append(child.subtask)
+        child = child.first_child
+    return path
+
+
+def failure_prone_types(types: Sequence[str]) -> Callable[[str], bool]:
+    """The paper's 'predefined action-type rules' (Sec. III-A) as an ``is_failure_prone`` callable."""
+    wanted = frozenset(types)
+    return lambda subtask: subtask_type(subtask) in wanted
+
+
+# --------------------------------------------------------------------------- Alg. 3
+
+
+@dataclass
+class ExecutionResult:
+    """What Alg. 3 returns (``status``) plus the trace: the nodes whose subtask ran, in order, and their outcomes."""
+
+    status: Status
+    visits: list[Node]
+    outcomes: list[bool]
+
+
+def execute(root_node: Node, run_subtask: Callable[[Node], bool]) -> ExecutionResult:
+    """TTA* Alg. 3 l.1-16 EXECUTE, recursive as written, with explored marks (D2).
+
+    ``run_subtask(node)`` is the paper's ``AStarExecute(node)``: it runs the
+    node's subtask in the world and returns True on success. The root carries no
+    subtask and is never run: execution starts at its first child, and a root
+    without children is SUCCESS with no visits (D1). Every node runs at most
+    once; ``find_fallback`` skips explored nodes. The world is never rolled back:
+    subtasks done before a backtrack stay done (D3).
+
+    The recursion is as deep as the number of visits; `execute_loop` is the
+    equivalent iterative form (a property test checks they agree).
+    """
+    validate_tree(root_node)
+    explored: set[int] = set()  # id() of visited nodes; identity only, never on an output path
+    visits: list[Node] = []
+    outcomes: list[bool] = []
+
+    def execute_node(node: Node | None) -> Status:
+        if node is None:  # l.2
+            return Status.FAILURE
+        explored.add(id(node))
+        succeeded = _run(run_subtask, node)  # l.4 status <- AStarExecute(node)
+        visits.append(node)
+        outcomes.append(succeeded)
+        if not succeeded:  # l.5
+            fallback = find_fallback(node, explored)  # l.6
+            return execute_node(fallback)  # l.7
+        if node.is_leaf:  # l.9
+            return Status.SUCCESS
+        if execute_node(node.first_child) is Status.SUCCESS:  # l.11
+            return Status.SUCCESS  # l.12
+        fallback = find_fallback(node.first_child, explored)  # l.14 (null by now: D2)
+        return execute_node(fallback)  # l.15
+
+    if root_node.is_leaf:
+        return ExecutionResult(Status.SUCCESS, visits, outcomes)  # D1
+    status = execute_node(root_node.first_child)  # D1: the root itself is not run
+    return ExecutionResult(status, visits, outcomes)
+
+
+def find_fallback(node: Node, explored: set[int]) -> Node | None:
+    """TTA* Alg. 3 FindFallback: the nearest unexplored branch to the right (D2).
+
+    The first unexplored right sibling of ``node``; failing that, of its parent,
+    and so on up to (not including) the root; None when every branch is explored.
+    This is the paper's 'backtracks to the nearest ancestor with an unexplored
+    branch and continues with the next branch' (Sec. III-A).
+    """
+    while node is not None and node.parent is not None:
+        sibling = node.next_sibling
+        while sibling is not None:
+            if id(sibling) not in explored:
+                return sibling
+            sibling = sibling.next_sibling
+        node = node.parent
+    return None
+
+
+def execute_loop(root_node: Node, run_subtask: Callable[[Node], bool]) -> ExecutionResult:
+    """Alg. 3 in iterative form (D2): the same visits as `execute`, with no recursion.
+
+    Start at the root's first child; after a success descend to the first child
+    (a success at a leaf ends with SUCCESS); after a failure go to
+    ``find_fallback``; no fallback ends with FAILURE.
+    """
+    validate_tree(root_node)
+    explored: set[int] = set()
+    visits: list[Node] = []
+    outcomes: list[bool] = []
+    node = root_node.first_child
+    if node is None:
+        return ExecutionResult(Status.SUCCESS, visits, outcomes)
+    while node is not None:
+        explored.add(id(node))
+        succeeded = _run(run_subtask, node)
+        visits.append(node)
+        outcomes.append(succeeded)
+        if succeeded:
+            if node.is_leaf:
+                return ExecutionResult(Status.SUCCESS, visits, outcomes)
+            node = node.first_child
+        else:
+            node = find_fallback(node, explored)
+    return ExecutionResult(Status.FAILURE, visits, outcomes)
+
+
+def _run(run_subtask: Callable[[Node], bool], node: Node) -> bool:
+    outcome = run_subtask(node)
+    if not isinstance(outcome, bool):
+        raise TaskTreeError(f"run_subtask({node.subtask!r}) returned {outcome!r}, expected True or False")
+    return outcome
+
+
+# --------------------------------------------------------------------------- validation
+
+
+def validate_plans(plans: object, where: str) -> None:
+    """Raise TaskTreeError unless ``plans`` is a list of lists of non-empty strings."""
+    if isinstance(plans, (str, bytes)) or not isinstance(plans, Sequence):
+        raise TaskTreeError(f"{where}: expected a list of plans, got {type(plans).__name__}")
+    for i, plan in enumerate(plans):
+        if isinstance(plan, (str, bytes)) or not isinstance(plan, Sequence):
+            raise TaskTreeError(f"{where}[{i}]: expected a list of subtasks, got {plan!r}")
+        for j, subtask in enumerate(plan):
+            if not isinstance(subtask, str) or not subtask.strip():
+                raise TaskTreeError(f"{where}[{i}][{j}]: a subtask must be a non-empty string, got {subtask!r}")
+
+
+def validate_tree(root: Node) -> None:
+    """Raise TaskTreeError unless ``root`` is a well-formed task tree.
+
+    The root has no subtask and no parent or siblings; every other node has a
+    non-empty string subtask and its parent pointer names the node whose child
+    list holds it; no node is reached twice (no cycles, no sharing).
+    """
+    if not isinstance(root, Node):
+        raise TaskTreeError(f"expected a Node as the root, got {type(root).__name__}")
+    if root.subtask is not None:
+        raise TaskTreeError(f"the root must carry no subtask, got {root.subtask!r}")
+    if root.parent is not None or root.next_sibling is not None:
+        raise TaskTreeError("the root must have no parent and no sibling")
+    seen: set[int] = {id(root)}
+    stack = [root]
+    while stack:
+        parent = stack.pop()
+        child = parent.first_child
+        while child is not None:
+            if id(child) in seen:
+                raise TaskTreeError(f"node {child.subtask!r} is reached twice: not a tree")
+            seen.add(id(child))
+            if child.parent is not parent:
+                raise TaskTreeError(f"node {child.subtask!r} has a wrong parent pointer")
+            if not isinstance(child.subtask, str) or not child.subtask.strip():
+                raise TaskTreeError(f"a non-root node must carry a non-empty subtask, got {child.subtask!r}")
+            stack.append(child)
+            child = child.next_sibling
