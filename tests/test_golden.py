@@ -1,0 +1,158 @@
+"""The golden vectors: committed files equal a fresh regen, check names failures, run streams JSON Lines."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from reference import golden
+from reference.cli import main
+
+ROOT = Path(__file__).resolve().parent.parent
+GOLDEN = ROOT / "fixtures" / "golden"
+
+
+def lhref(*args, stdin=None, env=None):
+    return subprocess.run([sys.executable, "-m", "reference", *args], input=stdin, capture_output=True,
+                          text=True, cwd=ROOT, env={**os.environ, **(env or {})})
+
+
+def tree_files(directory):
+    return {p.relative_to(directory).as_posix(): p.read_bytes() for p in sorted(directory.rglob("*.json"))}
+
+
+def test_committed_vectors_pass_check():
+    results = golden.check(GOLDEN)
+    assert results and [r for r in results if r.problem] == []
+
+
+@pytest.mark.parametrize("suite", ["task_tree.construct", "task_tree.expand", "task_tree.execute"])
+def test_each_task_tree_suite_has_at_least_25_cases(suite):
+    assert len(list((GOLDEN / suite).glob("*.json"))) >= 25
+
+
+def test_regen_reproduces_the_committed_files_byte_for_byte(tmp_path):
+    golden.regen(tmp_path)
+    assert tree_files(tmp_path) == tree_files(GOLDEN)
+
+
+@pytest.mark.parametrize("seed", ["0", "1", "4242"])
+def test_regen_is_identical_under_any_hash_seed(tmp_path, seed):
+    out = tmp_path / "golden"
+    proc = lhref("golden", "regen", "--out", str(out), env={"PYTHONHASHSEED": seed})
+    assert proc.returncode == 0, proc.stderr
+    assert tree_files(out) == tree_files(GOLDEN)
+
+
+def test_second_regen_changes_no_byte(tmp_path):
+    golden.regen(tmp_path)
+    first = {p: (p.read_bytes(), p.stat().st_mtime_ns) for p in tmp_path.rglob("*.json")}
+    golden.regen(tmp_path)
+    assert {p: (p.read_bytes(), p.stat().st_mtime_ns) for p in tmp_path.rglob("*.json")} == first
+
+
+def test_regen_removes_stale_cases(tmp_path):
+    golden.regen(tmp_path)
+    stale = tmp_path / "task_tree.construct" / "no-longer-generated.json"
+    stale.write_text("{}", encoding="utf-8")
+    golden.regen(tmp_path)
+    assert not stale.exists()
+
+
+def _copy_suite(tmp_path, suite="task_tree.execute"):
+    golden.regen(tmp_path, only=suite)
+    return tmp_path / suite
+
+
+@pytest.mark.parametrize("mutate, problem", [
+    (lambda d: d["expected"].update(status="FAILURE"), "expected.status: expected \"FAILURE\", got \"SUCCESS\""),
+    (lambda d: d.pop("spec"), "field 'spec': missing"),
+    (lambda d: d.update(format=2), "field 'format': expected 1"),
+    (lambda d: d.update(suite="task_tree.expand"), "field 'suite'"),
+    (lambda d: d.update(case="other"), "field 'case'"),
+    (lambda d: d["input"].pop("outcomes"), "field input: missing field 'outcomes'"),
+    (lambda d: d["input"]["tree"].update(subtask="A()"), "field input: tree.subtask: the root must be null"),
+    (lambda d: d.update(surprise=1), "field 'surprise': not part of the case format"),
+])
+def test_check_names_the_failing_file_and_field(tmp_path, capsys, mutate, problem):
+    suite_dir = _copy_suite(tmp_path)
+    path = suite_dir / "single-success.json"
+    doc = json.loads(path.read_text(encoding="utf-8"))
+    mutate(doc)
+    path.write_text(golden.canonical_json(doc), encoding="utf-8")
+    status = main(["golden", "check", "--quiet", str(suite_dir)])
+    out = capsys.readouterr().out
+    assert status == 1
+    assert f"FAIL {path}: " in out and problem in out
+    assert sum(line.startswith("FAIL ") for line in out.splitlines()) == 1 and "passed, 1 failed" in out
+
+
+def test_check_reports_invalid_json_and_non_canonical_form(tmp_path, capsys):
+    suite_dir = _copy_suite(tmp_path)
+    (suite_dir / "root-only.json").write_text("{not json", encoding="utf-8")
+    doc = json.loads((suite_dir / "single-failure.json").read_text(encoding="utf-8"))
+    (suite_dir / "single-failure.json").write_text(json.dumps(doc), encoding="utf-8")
+    assert main(["golden", "check", "--quiet", str(suite_dir)]) == 1
+    out = capsys.readouterr().out
+    assert "root-only.json: not valid JSON" in out
+    assert "single-failure.json: not in canonical JSON form" in out
+
+
+def test_check_refuses_duplicate_descriptions_and_unknown_suites(tmp_path, capsys):
+    suite_dir = _copy_suite(tmp_path)
+    doc = json.loads((suite_dir / "single-failure.json").read_text(encoding="utf-8"))
+    doc["description"] = json.loads((suite_dir / "root-only.json").read_text(encoding="utf-8"))["description"]
+    (suite_dir / "single-failure.json").write_text(golden.canonical_json(doc), encoding="utf-8")
+    (tmp_path / "no.such.suite").mkdir()
+    (tmp_path / "no.such.suite" / "x.json").write_text("{}\n", encoding="utf-8")
+    assert main(["golden", "check", "--quiet", str(tmp_path)]) == 1
+    out = capsys.readouterr().out
+    assert "field 'description': same as in" in out
+    assert "folder 'no.such.suite' is not a known suite" in out
+
+
+def test_check_of_a_missing_directory_is_one_line_and_exit_2():
+    proc = lhref("golden", "check", "does/not/exist")
+    assert proc.returncode == 2
+    assert proc.stderr.strip().count("\n") == 0 and "no such directory" in proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
+def test_run_streams_expected_objects_for_each_input_line():
+    cases = sorted((GOLDEN / "task_tree.execute").glob("*.json"))[:5]
+    docs = [json.loads(p.read_text(encoding="utf-8")) for p in cases]
+    stdin = "".join(json.dumps(d["input"]) + "\n" for d in docs)
+    proc = lhref("golden", "run", "task_tree.execute", stdin=stdin)
+    assert proc.returncode == 0, proc.stderr
+    assert [json.loads(line) for line in proc.stdout.splitlines()] == [d["expected"] for d in docs]
+
+
+@pytest.mark.parametrize("stdin, message", [
+    ('{"plans": [["A()"]]}\n{oops\n', "stdin line 2: not valid JSON"),
+    ('{"plans": [[1]]}\n', "stdin line 1: input: plans[0][0]: a subtask must be a non-empty string"),
+    ('[1, 2]\n', "stdin line 1: input: expected an object"),
+])
+def test_run_stops_at_a_bad_line_with_one_line_error(stdin, message):
+    proc = lhref("golden", "run", "task_tree.construct", stdin=stdin)
+    assert proc.returncode == 2
+    assert message in proc.stderr and "Traceback" not in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_run_unknown_suite():
+    proc = lhref("golden", "run", "no.such.suite", stdin="")
+    assert proc.returncode == 2 and "unknown suite 'no.such.suite'" in proc.stderr
+
+
+def test_canonical_json_refuses_nan():
+    with pytest.raises(ValueError):
+        golden.canonical_json({"x": float("nan")})
+
+
+def test_first_difference_respects_tolerance():
+    assert golden.first_difference({"x": 1.0}, {"x": 1.0 + 1e-12}, "expected", {"abs": 1e-9}) is None
+    assert golden.first_difference({"x": 1.0}, {"x": 1.1}, "expected", {"abs": 1e-9}) == "expected.x: expected 1.0, got 1.1"
+    assert golden.first_difference([1, 2], [1, 2, 3], "e") == "e: expected 2 items, got 3"

@@ -1,0 +1,129 @@
+"""TTA* Alg. 3 (execute / find_fallback): invariants, both forms, and the Fig. 2 backtrack."""
+
+from hypothesis import given
+
+from reference import examples
+from reference.task_tree import (
+    Status,
+    construct,
+    execute,
+    execute_loop,
+    expand,
+    failure_prone_types,
+    find_fallback,
+    leftmost_path,
+)
+from reference.testing import trees_with_outcomes
+from reference.tree_format import node_ids, preorder, tree_from_json
+
+
+def run(tree, outcomes, form=execute):
+    root = tree_from_json(tree)
+    ids = node_ids(root)
+    result = form(root, lambda node: outcomes[ids[id(node)]])
+    return root, ids, result
+
+
+def all_true_leaves(root, ids, outcomes):
+    """Leaves whose whole root-to-leaf path succeeds, in left-to-right order."""
+    found = []
+    for node_id, node in preorder(root):
+        if node_id and node.is_leaf:
+            path_ok, walk = True, node
+            while walk.parent is not None:
+                path_ok &= outcomes[ids[id(walk)]]
+                walk = walk.parent
+            if path_ok:
+                found.append(node)
+    return found
+
+
+@given(trees_with_outcomes())
+def test_every_node_runs_at_most_once(case):
+    _, _, result = run(*case)
+    assert len({id(n) for n in result.visits}) == len(result.visits)
+
+
+@given(trees_with_outcomes())
+def test_success_iff_some_path_is_all_true_and_then_the_last_visit_is_its_leaf(case):
+    tree, outcomes = case
+    root, ids, result = run(tree, outcomes)
+    if root.is_leaf:
+        assert result.status is Status.SUCCESS and result.visits == []
+        return
+    leaves = all_true_leaves(root, ids, outcomes)
+    assert (result.status is Status.SUCCESS) == bool(leaves)
+    if leaves:
+        assert result.visits[-1] is leaves[0]
+
+
+@given(trees_with_outcomes())
+def test_after_a_failure_the_next_visit_is_the_fallback(case):
+    tree, outcomes = case
+    _, ids, result = run(tree, outcomes)
+    explored = set()
+    for i, (node, ok) in enumerate(zip(result.visits, result.outcomes)):
+        explored.add(id(node))
+        following = result.visits[i + 1] if i + 1 < len(result.visits) else None
+        if ok:
+            if not node.is_leaf:
+                assert following is node.first_child
+        else:
+            assert following is find_fallback(node, explored)
+
+
+@given(trees_with_outcomes())
+def test_recursive_and_loop_forms_agree(case):
+    tree, outcomes = case
+    _, ids, recursive = run(tree, outcomes, execute)
+    _, ids2, loop = run(tree, outcomes, execute_loop)
+    assert recursive.status == loop.status
+    assert [ids[id(n)] for n in recursive.visits] == [ids2[id(n)] for n in loop.visits]
+    assert recursive.outcomes == loop.outcomes
+
+
+@given(trees_with_outcomes())
+def test_visits_are_preorder_skipping_failed_subtrees(case):
+    """Depth-first, left to right (Sec. III-A): the visit list is pre-order with failed subtrees pruned."""
+    tree, outcomes = case
+    root, ids, result = run(tree, outcomes)
+    expected, pruned = [], set()
+    for node_id, node in preorder(root):
+        if not node_id or (node.parent is not None and id(node.parent) in pruned):
+            if node_id:
+                pruned.add(id(node))
+            continue
+        expected.append(node)
+        if not outcomes[node_id]:
+            pruned.add(id(node))
+        elif node.is_leaf:
+            break
+    assert result.visits == expected
+
+
+def test_empty_tree_succeeds_without_visits():
+    result = execute(construct([]), lambda node: (_ for _ in ()).throw(AssertionError("never called")))
+    assert result.status is Status.SUCCESS and result.visits == []
+
+
+def test_fig2_backtracks_past_fridge_and_cabinet_and_keeps_completed_subtasks():
+    root = construct(examples.PLANS)
+    expand(root, failure_prone_types(examples.FAILURE_PRONE_TYPES),
+           lambda t: examples.alternatives_for(t.subtask, leftmost_path(t)))
+    calls = []
+
+    def run_subtask(node):
+        calls.append(node.subtask)
+        return examples.outcome(node.subtask)
+
+    result = execute(root, run_subtask)
+    assert result.status is Status.SUCCESS
+    assert calls == ["Navigate(kitchen)", "Acquire(plate, fridge)", "Acquire(plate, cabinet)",
+                     "Acquire(plate, table)", "Open(dishwasher)", "Place(plate, dishwasher)", "Close(dishwasher)"]
+    assert calls.count("Navigate(kitchen)") == 1  # the completed ancestor is not rerun (D3)
+
+
+def test_a_long_failing_sibling_chain_runs_in_loop_form():
+    root = construct([[f"Acquire(x{i}, y)"] for i in range(3000)])
+    result = execute_loop(root, lambda node: False)
+    assert result.status is Status.FAILURE and len(result.visits) == 3000
