@@ -1,0 +1,109 @@
+"""E(.) and sim(.) of TTA* Eq. 3-5: text embeddings and their cosine similarity.
+
+The default embedder, ``hashgram-v1``, is portable and exactly specified so that a
+port reproduces its vectors bit for bit (docs/embedding.md):
+
+1. Lower-case ASCII letters; every character that is not an ASCII letter or digit
+   separates words (so ``[PutIn] <plate> (12)`` gives ``putin plate 12``).
+2. Features, in this order: for each word ``w`` the word feature ``"w:" + w``; for
+   each pair of adjacent words the bigram ``"b:" + w1 + " " + w2``; for each word,
+   padded as ``"#" + w + "#"``, each 3-character window ``"c:" + tri`` (a word of
+   one letter gives one window ``#a#``).
+3. Each feature adds its weight (word 1.0, bigram 1.0, trigram 0.5) to component
+   ``int.from_bytes(sha256(feature as UTF-8)[:4], "big") % 256``.
+4. The vector is L2-normalised; a text with no words is the zero vector.
+
+Every component is non-negative, so cosine similarity lies in [0, 1]. Any other
+embedder (e.g. a sentence transformer) plugs in through the `Embedder` protocol;
+`sim` clips cosine to [0, 1] so that every cost term stays in [0, 1].
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import re
+from collections.abc import Sequence
+from typing import Protocol
+
+Vector = tuple[float, ...]
+
+DIMENSIONS = 256
+WORD_WEIGHT, BIGRAM_WEIGHT, TRIGRAM_WEIGHT = 1.0, 1.0, 0.5
+_SEPARATOR = re.compile(r"[^a-z0-9]+")
+
+
+class Embedder(Protocol):
+    """E(.): texts in, one vector per text out. ``name`` goes into cache keys and vectors."""
+
+    name: str
+
+    def embed(self, texts: Sequence[str]) -> list[Vector]: ...
+
+
+def words(text: str) -> list[str]:
+    """Step 1: ASCII-lower-cased runs of ASCII letters and digits."""
+    lowered = "".join(chr(ord(c) + 32) if "A" <= c <= "Z" else c for c in text)
+    return [w for w in _SEPARATOR.split(lowered) if w]
+
+
+def features(text: str) -> list[tuple[str, float]]:
+    """Step 2: the weighted features of a text, in their defined order."""
+    ws = words(text)
+    out = [("w:" + w, WORD_WEIGHT) for w in ws]
+    out += [("b:" + a + " " + b, BIGRAM_WEIGHT) for a, b in zip(ws, ws[1:])]
+    for w in ws:
+        padded = "#" + w + "#"
+        out += [("c:" + padded[i:i + 3], TRIGRAM_WEIGHT) for i in range(len(padded) - 2)]
+    return out
+
+
+def bucket(feature: str) -> int:
+    """Step 3: the component a feature lands in."""
+    return int.from_bytes(hashlib.sha256(feature.encode("utf-8")).digest()[:4], "big") % DIMENSIONS
+
+
+def hashgram(text: str) -> Vector:
+    """The ``hashgram-v1`` vector of one text (steps 1-4)."""
+    sums: dict[int, list[float]] = {}
+    for feature, weight in features(text):
+        sums.setdefault(bucket(feature), []).append(weight)
+    vector = [0.0] * DIMENSIONS
+    for index, weights in sums.items():
+        vector[index] = math.fsum(weights)
+    length = math.sqrt(math.fsum(x * x for x in vector))
+    if length == 0.0:
+        return tuple(vector)
+    return tuple(x / length for x in vector)
+
+
+class HashGramEmbedder:
+    """The default E(.): ``hashgram-v1``, with a per-instance cache (texts repeat a lot in search)."""
+
+    name = "hashgram-v1"
+
+    def __init__(self) -> None:
+        self._cache: dict[str, Vector] = {}
+
+    def embed(self, texts: Sequence[str]) -> list[Vector]:
+        out = []
+        for text in texts:
+            vector = self._cache.get(text)
+            if vector is None:
+                vector = self._cache[text] = hashgram(text)
+            out.append(vector)
+        return out
+
+
+def cosine(u: Sequence[float], v: Sequence[float]) -> float:
+    """Cosine similarity; 0.0 when either vector is zero."""
+    uu = math.fsum(x * x for x in u)
+    vv = math.fsum(y * y for y in v)
+    if uu == 0.0 or vv == 0.0:
+        return 0.0
+    return math.fsum(x * y for x, y in zip(u, v)) / math.sqrt(uu * vv)
+
+
+def sim(u: Sequence[float], v: Sequence[float]) -> float:
+    """sim(.) of TTA* Eq. 3-5: cosine similarity clipped to [0, 1] (a no-op for ``hashgram-v1``)."""
+    return min(1.0, max(0.0, cosine(u, v)))

@@ -1,0 +1,145 @@
+"""D_expert and the data each TTA* cost term compares against: D_rel, the state set S, D_prog (Sec. III-B).
+
+D_expert is a list of `ExpertSegment`s: one subtask's slice of an oracle
+trajectory, with the observation before each of its actions. `ExpertIndex`
+embeds the whole set once per run; scoring a candidate embeds only the
+candidate's own texts. Selection rules (all decisions in docs/spec-notes.md,
+"A* cost terms"):
+
+- D_rel: the ``top_k`` segments ranked by the mean of sim(E(G), E(G_tau)) (G the
+  subtask text) and sim(obs at the subtask's start, obs at the segment's start);
+  ties by position in D_expert. Chosen once per subtask search.
+- S: in D_rel, the observation before step t = |H_n| - 1 (the same trajectory
+  length as the parent) and every observation before an occurrence of the
+  candidate action (the same last action once it is taken).
+- D_prog: every segment of D_expert containing the candidate action, classed by
+  sim(E(G), E(G_tau)): similar (>= SIMILAR), dissimilar (< DISSIMILAR) or
+  miscellaneous. C_key uses the similar class, else the miscellaneous one; the
+  dissimilar class alone is no evidence.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from reference import costs
+from reference.embedding import Embedder, Vector, sim
+
+TOP_K = 8
+SIMILAR = 0.6
+DISSIMILAR = 0.3
+_INSTANCE = re.compile(r"\s*\(\d+(?:\.\d+)?\)")
+
+
+def action_key(action: str) -> str:
+    """A script line without instance ids: ``[Grab] <plate> (12)`` -> ``[Grab] <plate>``.
+
+    Expert trajectories come from other scenes, so only classes and verbs can match.
+    """
+    return " ".join(_INSTANCE.sub("", action).split())
+
+
+def history_text(actions: Sequence[str]) -> str:
+    """The text E(.) embeds for an action history H: the action keys joined by '; '."""
+    return "; ".join(action_key(a) for a in actions)
+
+
+@dataclass(frozen=True)
+class ExpertSegment:
+    """One subtask of an expert trajectory.
+
+    ``observations[t]`` is the observation text before ``actions[t]``; the list
+    has one more entry than ``actions`` (the last is the state after the subtask).
+    """
+
+    goal: str
+    subtask: str
+    actions: tuple[str, ...]
+    observations: tuple[str, ...]
+
+    def __post_init__(self) -> None:
+        if len(self.observations) != len(self.actions) + 1:
+            raise ValueError(f"expert segment {self.subtask!r}: need one observation more than actions")
+
+
+@dataclass(frozen=True)
+class Relevant:
+    """D_rel for one subtask search: segment indices and their Eq. 4 weights."""
+
+    indices: tuple[int, ...]
+    goal_similarities: tuple[float, ...]
+    weights: tuple[float, ...]
+
+
+class ExpertIndex:
+    """D_expert with every vector computed once (Sec. III-B: 'We construct D_expert ... use it only for cost estimation')."""
+
+    def __init__(self, segments: Sequence[ExpertSegment], embedder: Embedder,
+                 top_k: int = TOP_K, temperature: float = costs.TEMPERATURE, alpha: float = costs.ALPHA) -> None:
+        self.segments = tuple(segments)
+        self.embedder = embedder
+        self.top_k, self.temperature, self.alpha = top_k, temperature, alpha
+        self.keys = [tuple(action_key(a) for a in s.actions) for s in self.segments]
+        self.goal_vectors = embedder.embed([s.subtask for s in self.segments])
+        self.history_vectors = embedder.embed([history_text(s.actions) for s in self.segments])
+        self.state_vectors = [embedder.embed(list(s.observations)) for s in self.segments]
+        self.containing: dict[str, list[int]] = {}  # action key -> segments that contain it, in D_expert order
+        for i, keys in enumerate(self.keys):
+            for key in sorted(set(keys)):
+                self.containing.setdefault(key, []).append(i)
+
+    def relevant(self, subtask: str, start_observation: str) -> Relevant:
+        """D_rel (Eq. 3) and its weights (Eq. 4) for a subtask that starts in ``start_observation``."""
+        goal_vec, obs_vec = self.embedder.embed([subtask, start_observation])
+        ranked = []
+        for i in range(len(self.segments)):
+            goal_sim = sim(goal_vec, self.goal_vectors[i])
+            state_sim = sim(obs_vec, self.state_vectors[i][0])
+            ranked.append((-(goal_sim + state_sim) / 2.0, i, goal_sim))
+        ranked.sort()
+        chosen = ranked[: self.top_k]
+        goal_sims = tuple(goal_sim for _, _, goal_sim in chosen)
+        return Relevant(tuple(i for _, i, _ in chosen), goal_sims,
+                        tuple(costs.softmax_weights(goal_sims, self.temperature)) if chosen else ())
+
+    def state_set(self, rel: Relevant, parent_length: int, action: str) -> list[Vector]:
+        """S of Eq. 5: D_rel observations at the parent's trajectory length or before the same action."""
+        key = action_key(action)
+        out = []
+        for i in rel.indices:
+            for t, vector in enumerate(self.state_vectors[i][:-1]):
+                if t == parent_length or self.keys[i][t] == key:
+                    out.append(vector)
+        return out
+
+    def d_prog(self, subtask: str, action: str) -> tuple[list[tuple[str, ...]], str]:
+        """D_prog of Eq. 9 for ``action``, reduced to the class that C_key uses, and that class's name."""
+        goal_vec = self.embedder.embed([subtask])[0]
+        classes: dict[str, list[tuple[str, ...]]] = {"similar": [], "miscellaneous": [], "dissimilar": []}
+        for i in self.containing.get(action_key(action), []):
+            s = sim(goal_vec, self.goal_vectors[i])
+            name = "similar" if s >= SIMILAR else "dissimilar" if s < DISSIMILAR else "miscellaneous"
+            classes[name].append(self.keys[i])
+        for name in ("similar", "miscellaneous"):
+            if classes[name]:
+                return classes[name], name
+        return [], "none"
+
+    def score(self, rel: Relevant, subtask: str, history: Sequence[str], observation: str,
+              action: str, future_lengths: Sequence[int]) -> costs.Score:
+        """f = g + h (Eq. 1) for the node that takes ``action`` after ``history`` in ``observation``.
+
+        ``history`` is the subtask's actions so far (the parent's path), so
+        H_n = history + [action]; ``observation`` is the parent's state, where the
+        action would be taken (it is tried only when the node is popped).
+        """
+        h_vec, obs_vec = self.embedder.embed([history_text([*history, action]), observation])
+        path = costs.c_path(h_vec, [self.history_vectors[i] for i in rel.indices], rel.weights) if rel.indices else 1.0
+        state = costs.c_state(obs_vec, self.state_set(rel, len(history), action))
+        past = costs.g(path, state, self.alpha)
+        act = costs.c_action(future_lengths)
+        key = costs.c_key(action_key(action), self.d_prog(subtask, action)[0])
+        future = costs.h(act, key, self.alpha)
+        return costs.Score(path, state, act, key, past, future, costs.f(past, future))
