@@ -1,0 +1,130 @@
+"""TTA* Eq. 1-9 as the paper states them, and the properties it implies."""
+
+import math
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from reference import costs
+from reference.embedding import HashGramEmbedder
+from reference.expert import ExpertIndex, ExpertSegment, action_key
+
+unit = st.floats(0.0, 1.0)
+lengths = st.floats(0.0, 1e6, allow_nan=False)
+
+
+@given(lengths, lengths)
+def test_norm_is_monotone_starts_at_zero_and_stays_below_one(a, b):
+    lo, hi = sorted((a, b))
+    assert costs.norm(0.0) == 0.0
+    assert 0.0 <= costs.norm(lo) <= costs.norm(hi) <= 1.0
+
+
+def test_norm_matches_eq8():
+    assert costs.norm(8.0) == pytest.approx(1 - math.exp(-1))
+    with pytest.raises(ValueError):
+        costs.norm(-1.0)
+
+
+@given(st.lists(unit, min_size=1, max_size=20), st.floats(0.01, 10.0))
+def test_softmax_weights_sum_to_one(sims, temperature):
+    weights = costs.softmax_weights(sims, temperature)
+    assert math.fsum(weights) == pytest.approx(1.0)
+    assert all(w >= 0 for w in weights)
+
+
+@given(st.lists(unit, min_size=1, max_size=20))
+def test_low_temperature_selects_the_most_similar(sims):
+    weights = costs.softmax_weights(sims, 1e-6)
+    top = max(sims)
+    winners = [i for i, s in enumerate(sims) if s == top]
+    for i, w in enumerate(weights):
+        if i in winners:
+            assert w == pytest.approx(1 / len(winners))
+        elif top - sims[i] > 1e-3:
+            assert w == pytest.approx(0.0, abs=1e-12)
+
+
+vectors = st.lists(st.floats(0.0, 1.0), min_size=4, max_size=4)
+
+
+@given(vectors, st.lists(vectors, max_size=5), st.data())
+def test_every_cost_lies_in_the_unit_interval(history, experts, data):
+    weights = costs.softmax_weights([data.draw(unit) for _ in experts]) if experts else []
+    assert 0.0 <= costs.c_path(history, experts, weights) <= 1.0 + 1e-12
+    assert 0.0 <= costs.c_state(history, experts) <= 1.0
+    assert 0.0 <= costs.c_action(data.draw(st.lists(st.integers(0, 100), max_size=5))) <= 1.0
+    alpha = data.draw(unit)
+    a, b = data.draw(unit), data.draw(unit)
+    assert 0.0 <= costs.g(a, b, alpha) <= 1.0 + 1e-12
+    assert 0.0 <= costs.h(a, b, alpha) <= 1.0 + 1e-12
+
+
+@given(st.lists(st.lists(st.sampled_from("abcde"), min_size=1, max_size=8), min_size=1, max_size=6))
+def test_c_key_is_zero_when_the_action_is_always_last(trajectories):
+    d_prog = [t + ["z"] for t in trajectories]
+    assert costs.c_key("z", d_prog) == pytest.approx(0.0)
+
+
+@given(st.sampled_from("abc"), st.lists(st.lists(st.sampled_from("abc"), min_size=1, max_size=8), max_size=6))
+def test_c_key_lies_in_the_unit_interval(action, trajectories):
+    d_prog = [t for t in trajectories if action in t]
+    assert 0.0 <= costs.c_key(action, d_prog) < 1.0 or (not d_prog and costs.c_key(action, d_prog) == 1.0)
+
+
+def test_c_key_uses_the_last_occurrence_with_a_1_based_index():
+    assert costs.c_key("a", [["a", "b", "a", "c"]]) == pytest.approx(1 - 3 / 4)
+    assert costs.c_key("a", []) == costs.NO_KEY_EVIDENCE_COST
+
+
+def test_empty_sets_take_their_documented_costs():
+    assert costs.c_state([1.0, 0.0], []) == costs.EMPTY_STATE_SET_COST
+    assert costs.c_action([]) == costs.NO_FUTURE_COST
+    assert costs.c_path([1.0], [], []) == 1.0
+
+
+def test_f_is_g_plus_h():
+    assert costs.f(0.25, 0.5) == 0.75
+
+
+def _segment(subtask, actions):
+    return ExpertSegment("goal", subtask, tuple(actions), tuple(f"obs {i} {subtask}" for i in range(len(actions) + 1)))
+
+
+class CountingEmbedder(HashGramEmbedder):
+    def __init__(self):
+        super().__init__()
+        self.embedded = []
+
+    def embed(self, texts):
+        self.embedded += list(texts)
+        return super().embed(texts)
+
+
+def test_expert_set_is_embedded_once_and_scoring_embeds_only_the_candidate():
+    segments = [_segment("Acquire(plate, cabinet)", ["[Walk] <cabinet> (3)", "[Open] <cabinet> (3)", "[Grab] <plate> (9)"]),
+                _segment("Navigate(kitchen)", ["[Walk] <kitchen> (1)"])]
+    embedder = CountingEmbedder()
+    index = ExpertIndex(segments, embedder)
+    after_build = len(embedder.embedded)
+    rel = index.relevant("Acquire(plate, fridge)", "in the kitchen")
+    for action in ["[Walk] <fridge> (5)", "[Grab] <plate> (7)"]:
+        index.score(rel, "Acquire(plate, fridge)", [], "in the kitchen", action, [2, 3])
+    new = embedder.embedded[after_build:]
+    expert_texts = {s.subtask for s in segments} | {o for s in segments for o in s.observations}
+    assert not (set(new) & expert_texts - {"Acquire(plate, fridge)", "in the kitchen"})
+
+
+def test_a_matching_expert_action_scores_better_than_an_unseen_one():
+    segments = [_segment("Acquire(plate, cabinet)", ["[Walk] <cabinet> (3)", "[Open] <cabinet> (3)", "[Grab] <plate> (9)"])]
+    index = ExpertIndex(segments, HashGramEmbedder())
+    rel = index.relevant("Acquire(plate, cabinet)", "obs 0 Acquire(plate, cabinet)")
+    good = index.score(rel, "Acquire(plate, cabinet)", [], "obs 0 Acquire(plate, cabinet)", "[Walk] <cabinet> (12)", [2])
+    bad = index.score(rel, "Acquire(plate, cabinet)", [], "obs 0 Acquire(plate, cabinet)", "[SwitchOn] <tv> (40)", [6])
+    assert good.f < bad.f
+    assert good.c_key < bad.c_key == costs.NO_KEY_EVIDENCE_COST
+
+
+def test_action_key_drops_instance_ids():
+    assert action_key("[PutIn] <plate> (12) <dishwasher> (1.7)") == "[PutIn] <plate> <dishwasher>"

@@ -1,0 +1,49 @@
+"""The default embedding hashgram-v1 is exactly as docs/embedding.md specifies it."""
+
+import hashlib
+import math
+
+from hypothesis import given
+from hypothesis import strategies as st
+
+from reference.embedding import DIMENSIONS, HashGramEmbedder, bucket, cosine, features, hashgram, sim, words
+
+
+def test_words_lowercase_ascii_and_split_on_everything_else():
+    assert words("[PutIn] <plate> (12) <Dish-Washer>") == ["putin", "plate", "12", "dish", "washer"]
+    assert words("Küche") == ["k", "che"]  # non-ASCII letters separate words
+
+
+def test_features_in_their_defined_order():
+    assert features("Go home") == [("w:go", 1.0), ("w:home", 1.0), ("b:go home", 1.0), ("c:#go", 0.5),
+                                   ("c:go#", 0.5), ("c:#ho", 0.5), ("c:hom", 0.5), ("c:ome", 0.5), ("c:me#", 0.5)]
+    assert features("a") == [("w:a", 1.0), ("c:#a#", 0.5)]
+
+
+def test_bucket_is_sha256_mod_dimensions():
+    assert bucket("w:plate") == int.from_bytes(hashlib.sha256(b"w:plate").digest()[:4], "big") % DIMENSIONS
+
+
+@given(st.text(max_size=60))
+def test_vectors_are_unit_length_or_zero_and_non_negative(text):
+    v = hashgram(text)
+    length = math.sqrt(sum(x * x for x in v))
+    assert len(v) == DIMENSIONS and all(x >= 0 for x in v)
+    assert length == 0.0 or abs(length - 1.0) < 1e-12
+
+
+@given(st.text(max_size=40), st.text(max_size=40))
+def test_sim_lies_in_the_unit_interval_and_is_symmetric(a, b):
+    u, v = hashgram(a), hashgram(b)
+    assert 0.0 <= sim(u, v) <= 1.0
+    assert sim(u, v) == sim(v, u)
+
+
+def test_identical_texts_are_fully_similar_and_the_empty_text_is_zero():
+    assert sim(hashgram("Acquire(plate, fridge)"), hashgram("acquire plate fridge")) == 1.0
+    assert cosine(hashgram(""), hashgram("x")) == 0.0
+
+
+def test_embedder_caches_and_matches_the_function():
+    e = HashGramEmbedder()
+    assert e.embed(["a b", "a b"]) == [hashgram("a b")] * 2
