@@ -1,0 +1,571 @@
+"""The evaluator behind `reference.sandbox`: a small tree-walking interpreter for checked plans.
+
+It evaluates only the node types `sandbox.check_plan` admits, and it is the only
+thing that touches plan values: every node costs one step, every value it builds
+is size-checked, every attribute is looked up in the (type, name) allowlist, and
+every call goes to a plan function, an allowlisted builtin or a provided
+callable. Plan-level exceptions are `PlanError`s; budget overruns are
+`BudgetExceeded`, which a plan's ``try`` never catches.
+"""
+
+from __future__ import annotations
+
+import ast
+import math
+import operator
+import re
+import time
+from collections.abc import Callable
+
+
+class BudgetExceeded(BaseException):
+    """A budget ran out. Derives from BaseException so no handler of the interpreter's own can swallow it."""
+
+    def __init__(self, kind: str, message: str, line: int | None) -> None:
+        super().__init__(message)
+        self.kind, self.line = kind, line
+
+
+class PlanError(Exception):
+    """An error of the plan: what Python would have raised, as (type name, message, line)."""
+
+    def __init__(self, type_name: str, message: str, line: int | None, exception_type: type | None = None) -> None:
+        super().__init__(message)
+        self.type_name, self.message, self.line = type_name, message, line
+        self.exception_type = exception_type or Exception
+
+
+class MathNamespace:
+    """The ``math`` a plan sees: pure functions on numbers, nothing else."""
+
+    members = {name: getattr(math, name) for name in ("sqrt", "sin", "cos", "tan", "atan2", "hypot", "radians",
+                                                      "degrees", "floor", "ceil", "pi", "isclose", "dist")}
+
+
+class _Break(Exception):
+    pass
+
+
+class _Continue(Exception):
+    pass
+
+
+class _Return(Exception):
+    def __init__(self, value: object) -> None:
+        self.value = value
+
+
+BINARY = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul, ast.Div: operator.truediv,
+          ast.FloorDiv: operator.floordiv, ast.Mod: operator.mod, ast.Pow: operator.pow}
+COMPARE = {ast.Eq: operator.eq, ast.NotEq: operator.ne, ast.Lt: operator.lt, ast.LtE: operator.le,
+           ast.Gt: operator.gt, ast.GtE: operator.ge, ast.Is: operator.is_, ast.IsNot: operator.is_not,
+           ast.In: lambda a, b: a in b, ast.NotIn: lambda a, b: a not in b}
+UNARY = {ast.USub: operator.neg, ast.UAdd: operator.pos, ast.Not: operator.not_}
+SIZED = (str, list, tuple, dict, set, range)
+WORK_BUILTINS = ("sorted", "min", "max", "sum", "set", "dict", "list", "tuple", "any", "all", "str")
+
+
+class Provided:
+    """An API or LMP callable as a plan sees it: every call is counted, logged if it acts, and its typed errors become PlanErrors."""
+
+    def __init__(self, interpreter: Interpreter, name: str, function: Callable, is_action: bool) -> None:
+        self.interpreter, self.name, self.function, self.is_action = interpreter, name, function, is_action
+
+    def __call__(self, *args: object, **kwargs: object) -> object:
+        interp = self.interpreter
+        entry = None
+        if self.is_action:
+            if len(interp.actions) >= interp.budgets.actions:
+                raise BudgetExceeded("ActionBudgetExceeded", f"the plan called more than {interp.budgets.actions} "
+                                     "actions", interp.line)
+            entry = {"call": self.name, "args": _plain(list(args)), "kwargs": _plain(kwargs), "line": interp.line,
+                     "ok": True}
+            interp.actions.append(entry)
+        try:
+            return self.function(*args, **kwargs)
+        except interp.error_types as exc:
+            if entry:
+                entry["ok"] = False
+            raise PlanError(type(exc).__name__, str(exc), interp.line, Exception) from None
+        except TypeError as exc:
+            if entry:
+                entry["ok"] = False
+            raise PlanError("TypeError", f"{self.name}(): {exc}", interp.line, TypeError) from None
+
+
+class PlanFunction:
+    """A function (or lambda) the plan defined; callable from builtins such as sorted(key=...)."""
+
+    def __init__(self, interpreter: Interpreter, name: str, node: ast.AST, scope: list[dict], defaults: list) -> None:
+        self.interpreter, self.name, self.node, self.scope, self.defaults = interpreter, name, node, scope, defaults
+
+    def __call__(self, *args: object, **kwargs: object) -> object:
+        return self.interpreter.call_plan_function(self, list(args), kwargs, getattr(self.node, "lineno", None))
+
+
+class Interpreter:
+    def __init__(self, budgets, methods: dict[type, frozenset[str]], builtins: dict[str, object],
+                 callables: dict[str, Callable], action_names: set[str], error_types: tuple[type, ...]) -> None:
+        self.budgets, self.methods, self.builtins = budgets, methods, builtins
+        self.error_types = error_types
+        self.callables = {name: Provided(self, name, fn, name in action_names) for name, fn in callables.items()}
+        self.steps, self.depth = 0, 0
+        self.actions: list[dict] = []
+        self.printed: list[str] = []
+        self.printed_chars = 0
+        self.deadline = time.monotonic() + budgets.seconds
+        self.globals: dict[str, object] = {}
+        self.line: int | None = None
+
+    # ----------------------------------------------------------------- budgets
+
+    def tick(self, node: ast.AST) -> None:
+        self.line = getattr(node, "lineno", self.line)
+        self.steps += 1
+        if self.steps > self.budgets.steps:
+            raise BudgetExceeded("StepBudgetExceeded", f"the plan ran more than {self.budgets.steps} steps", self.line)
+        if self.steps % 1024 == 0 and time.monotonic() > self.deadline:
+            raise BudgetExceeded("TimeBudgetExceeded", f"the plan ran longer than {self.budgets.seconds} s", self.line)
+
+    def sized(self, value: object) -> object:
+        if isinstance(value, SIZED) and len(value) > self.budgets.sequence:
+            raise BudgetExceeded("SizeLimitExceeded", f"a {type(value).__name__} of {len(value)} elements exceeds "
+                                 f"{self.budgets.sequence}", self.line)
+        if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > self.budgets.int_bits:
+            raise BudgetExceeded("SizeLimitExceeded", f"an integer of more than {self.budgets.int_bits} bits", self.line)
+        return value
+
+    def too_big(self, what: str) -> BudgetExceeded:
+        return BudgetExceeded("SizeLimitExceeded", f"{what} would exceed the plan's size limit", self.line)
+
+    def _check_growth(self, op: type, left: object, right: object) -> None:
+        """Refuse, before computing it, a product or power that would exceed the size caps."""
+        cap, bits = self.budgets.sequence, self.budgets.int_bits
+        if op is ast.Mult:
+            for seq, times in ((left, right), (right, left)):
+                if isinstance(seq, (str, list, tuple)) and isinstance(times, int) and len(seq) * max(times, 0) > cap:
+                    raise self.too_big(f"a {type(seq).__name__} of {len(seq)} x {times} elements")
+            if isinstance(left, int) and isinstance(right, int) and left.bit_length() + right.bit_length() > bits:
+                raise self.too_big("an integer product")
+        if op is ast.Pow and isinstance(left, int) and isinstance(right, int) and right > 0 and abs(left) > 1:
+            if left.bit_length() * right > bits + right:
+                raise self.too_big(f"{left} ** {right}")
+        if op is ast.Add and isinstance(left, (str, list, tuple)) and isinstance(right, type(left)):
+            if len(left) + len(right) > cap:
+                raise self.too_big(f"a {type(left).__name__} of {len(left) + len(right)} elements")
+
+    def text_size(self, value: object) -> int:
+        """An upper estimate of len(str(value)), stopping once past the cap (so it costs at most O(cap))."""
+        cap, total, stack = self.budgets.sequence, 0, [value]
+        while stack and total <= cap:
+            item = stack.pop()
+            if isinstance(item, str):
+                total += len(item) + 4
+            elif isinstance(item, dict):
+                stack.extend(item.keys())
+                stack.extend(item.values())
+                total += 2 * len(item) + 2
+            elif isinstance(item, (list, tuple, set)):
+                stack.extend(item)
+                total += 2 * len(item) + 2
+            else:
+                total += 24
+        return total
+
+    def check_text(self, value: object) -> None:
+        if not isinstance(value, (str, int, float, bool, type(None))) and self.text_size(value) > self.budgets.sequence:
+            raise self.too_big("the text of this value")
+
+    # ----------------------------------------------------------------- statements
+
+    def run(self, tree: ast.Module) -> None:
+        try:
+            self.exec_block(tree.body, [self.globals])
+        except (_Break, _Continue):
+            raise PlanError("SyntaxError", "'break' or 'continue' outside a loop", self.line) from None
+        except _Return:
+            raise PlanError("SyntaxError", "'return' outside a function", self.line) from None
+
+    def exec_block(self, body: list[ast.stmt], scope: list[dict]) -> None:
+        for stmt in body:
+            self.exec_stmt(stmt, scope)
+
+    def exec_stmt(self, node: ast.stmt, scope: list[dict]) -> None:
+        self.tick(node)
+        kind = type(node)
+        if kind is ast.Expr:
+            self.eval(node.value, scope)
+        elif kind is ast.Assign:
+            value = self.eval(node.value, scope)
+            for target in node.targets:
+                self.assign(target, value, scope)
+        elif kind is ast.AugAssign:
+            current = self.eval(_as_load(node.target), scope)
+            self.assign(node.target, self.binary(type(node.op), current, self.eval(node.value, scope)), scope)
+        elif kind is ast.If:
+            self.exec_block(node.body if self.truth(self.eval(node.test, scope)) else node.orelse, scope)
+        elif kind is ast.For:
+            self.exec_for(node, scope)
+        elif kind is ast.While:
+            self.exec_while(node, scope)
+        elif kind is ast.Break:
+            raise _Break()
+        elif kind is ast.Continue:
+            raise _Continue()
+        elif kind is ast.Pass:
+            pass
+        elif kind is ast.FunctionDef:
+            defaults = [self.eval(d, scope) for d in node.args.defaults]
+            scope[-1][node.name] = PlanFunction(self, node.name, node, scope, defaults)
+        elif kind is ast.Return:
+            raise _Return(None if node.value is None else self.eval(node.value, scope))
+        elif kind is ast.Try:
+            self.exec_try(node, scope)
+        elif kind is ast.Raise:
+            self.exec_raise(node, scope)
+        elif kind is ast.Assert:
+            if not self.truth(self.eval(node.test, scope)):
+                message = "" if node.msg is None else str(self.eval(node.msg, scope))
+                raise PlanError("AssertionError", message, node.lineno, AssertionError)
+        else:  # check_plan admits nothing else
+            raise PlanError("SyntaxError", f"{kind.__name__} is not supported", node.lineno)
+
+    def exec_for(self, node: ast.For, scope: list[dict]) -> None:
+        for item in self.iterate(self.eval(node.iter, scope)):
+            self.tick(node)
+            self.assign(node.target, item, scope)
+            try:
+                self.exec_block(node.body, scope)
+            except _Break:
+                return
+            except _Continue:
+                continue
+        self.exec_block(node.orelse, scope)
+
+    def exec_while(self, node: ast.While, scope: list[dict]) -> None:
+        while self.truth(self.eval(node.test, scope)):
+            self.tick(node)
+            try:
+                self.exec_block(node.body, scope)
+            except _Break:
+                return
+            except _Continue:
+                continue
+        self.exec_block(node.orelse, scope)
+
+    def exec_try(self, node: ast.Try, scope: list[dict]) -> None:
+        try:
+            self.exec_block(node.body, scope)
+        except PlanError as error:  # never BudgetExceeded, _Break, _Continue or _Return
+            for handler in node.handlers:
+                wanted = Exception if handler.type is None else self.builtins[handler.type.id]
+                if issubclass(error.exception_type, wanted):
+                    if handler.name:
+                        scope[-1][handler.name] = f"{error.type_name}: {error.message}"  # a plan sees only text
+                    self.exec_block(handler.body, scope)
+                    break
+            else:
+                raise
+        else:
+            self.exec_block(node.orelse, scope)
+        finally:
+            self.exec_block(node.finalbody, scope)
+
+    def exec_raise(self, node: ast.Raise, scope: list[dict]) -> None:
+        exc = node.exc
+        if isinstance(exc, ast.Call) and isinstance(exc.func, ast.Name) and exc.func.id in _exception_names(self.builtins):
+            cls = self.builtins[exc.func.id]
+            message = " ".join(str(self.eval(a, scope)) for a in exc.args)
+            raise PlanError(cls.__name__, message, node.lineno, cls)
+        if isinstance(exc, ast.Name) and exc.id in _exception_names(self.builtins):
+            cls = self.builtins[exc.id]
+            raise PlanError(cls.__name__, "", node.lineno, cls)
+        raise PlanError("TypeError", "a plan may raise only Exception, ValueError, ... by name", node.lineno, TypeError)
+
+    def assign(self, target: ast.AST, value: object, scope: list[dict]) -> None:
+        if isinstance(target, ast.Name):
+            scope[-1][target.id] = value
+        elif isinstance(target, (ast.Tuple, ast.List)):
+            items = list(self.iterate(value))
+            if len(items) != len(target.elts):
+                raise PlanError("ValueError", f"cannot unpack {len(items)} values into {len(target.elts)}",
+                                self.line, ValueError)
+            for element, item in zip(target.elts, items):
+                self.assign(element, item, scope)
+        elif isinstance(target, ast.Subscript):
+            container = self.eval(target.value, scope)
+            if not isinstance(container, (list, dict)):
+                raise PlanError("TypeError", f"{type(container).__name__} does not support item assignment",
+                                self.line, TypeError)
+            self.guard(operator.setitem, container, self.subscript_key(target.slice, scope), value)
+            self.sized(container)
+        else:
+            raise PlanError("SyntaxError", "cannot assign to this", self.line)
+
+    # ----------------------------------------------------------------- expressions
+
+    def eval(self, node: ast.expr, scope: list[dict]) -> object:
+        self.tick(node)
+        kind = type(node)
+        if kind is ast.Constant:
+            return node.value
+        if kind is ast.Name:
+            return self.lookup(node.id, scope)
+        if kind is ast.BinOp:
+            return self.binary(type(node.op), self.eval(node.left, scope), self.eval(node.right, scope))
+        if kind is ast.UnaryOp:
+            return self.guard(UNARY[type(node.op)], self.eval(node.operand, scope))
+        if kind is ast.BoolOp:
+            is_and = isinstance(node.op, ast.And)
+            value = None
+            for operand in node.values:
+                value = self.eval(operand, scope)
+                if self.truth(value) != is_and:
+                    return value
+            return value
+        if kind is ast.Compare:
+            left = self.eval(node.left, scope)
+            for op, comparator in zip(node.ops, node.comparators):
+                right = self.eval(comparator, scope)
+                for operand in (left, right):
+                    if _nested(operand):
+                        self.check_text(operand)  # comparing nested containers is native work: bound it
+                if not self.truth(self.guard(COMPARE[type(op)], left, right)):
+                    return False
+                left = right
+            return True
+        if kind is ast.IfExp:
+            return self.eval(node.body if self.truth(self.eval(node.test, scope)) else node.orelse, scope)
+        if kind is ast.Call:
+            return self.call(node, scope)
+        if kind is ast.Attribute:
+            return self.attribute(self.eval(node.value, scope), node.attr)
+        if kind is ast.Subscript:
+            return self.sized(self.guard(operator.getitem, self.eval(node.value, scope),
+                                         self.subscript_key(node.slice, scope)))
+        if kind is ast.List:
+            return self.sized([self.eval(e, scope) for e in node.elts])
+        if kind is ast.Tuple:
+            return self.sized(tuple(self.eval(e, scope) for e in node.elts))
+        if kind is ast.Set:
+            return self.sized(self.guard(set, [self.eval(e, scope) for e in node.elts]))
+        if kind is ast.Dict:
+            return self.sized(self.guard(dict, [(self.eval(k, scope), self.eval(v, scope))
+                                                for k, v in zip(node.keys, node.values)]))
+        if kind in (ast.ListComp, ast.SetComp, ast.GeneratorExp, ast.DictComp):
+            return self.comprehension(node, scope)
+        if kind is ast.Lambda:
+            return PlanFunction(self, "<lambda>", node, scope, [self.eval(d, scope) for d in node.args.defaults])
+        if kind is ast.JoinedStr:
+            return self.sized("".join(str(self.eval(v, scope)) for v in node.values))
+        if kind is ast.FormattedValue:
+            return self.formatted(node, scope)
+        raise PlanError("SyntaxError", f"{kind.__name__} is not supported", self.line)
+
+    def lookup(self, name: str, scope: list[dict]) -> object:
+        for frame in reversed(scope):
+            if name in frame:
+                return frame[name]
+        if name in self.callables:
+            return self.callables[name]
+        if name in self.builtins:
+            return self.builtins[name]
+        raise PlanError("NameError", f"name {name!r} is not defined", self.line, NameError)
+
+    def binary(self, op: type, left: object, right: object) -> object:
+        if op is ast.Mod and isinstance(left, str):
+            raise PlanError("TypeError", "%-formatting is not available in a plan; use an f-string", self.line, TypeError)
+        self._check_growth(op, left, right)
+        return self.sized(self.guard(BINARY[op], left, right))
+
+    def truth(self, value: object) -> bool:
+        return self.guard(bool, value)
+
+    def iterate(self, value: object) -> list:
+        """The items of an iterable value, at most the sequence cap of them."""
+        if isinstance(value, PlanFunction) or callable(value):
+            raise PlanError("TypeError", f"{type(value).__name__} object is not iterable", self.line, TypeError)
+        iterator = self.guard(iter, value)
+        items = []
+        for item in iterator:  # only plain data and builtin iterators over it reach here
+            items.append(item)
+            if len(items) > self.budgets.sequence:
+                raise self.too_big("iterating this value")
+        return items
+
+    def subscript_key(self, node: ast.AST, scope: list[dict]) -> object:
+        if isinstance(node, ast.Slice):
+            parts = [None if p is None else self.eval(p, scope) for p in (node.lower, node.upper, node.step)]
+            return slice(*parts)
+        return self.eval(node, scope)
+
+    def attribute(self, obj: object, name: str) -> object:
+        if isinstance(obj, MathNamespace):
+            if name in MathNamespace.members:
+                return MathNamespace.members[name]
+        elif name in self.methods.get(type(obj), ()):
+            return getattr(obj, name)
+        raise PlanError("AttributeError", f"{type(obj).__name__} object has no attribute {name!r} a plan may use",
+                        self.line, AttributeError)
+
+    def formatted(self, node: ast.FormattedValue, scope: list[dict]) -> str:
+        value = self.eval(node.value, scope)
+        if node.conversion == ord("r"):
+            self.check_text(value)
+            value = repr(value)
+        elif node.conversion in (ord("s"), ord("a")):
+            value = str(value)
+        spec = "" if node.format_spec is None else self.eval(node.format_spec, scope)
+        if spec and not _plain_spec(spec):
+            raise PlanError("ValueError", f"format spec {spec!r} is not allowed (width at most 99)", self.line, ValueError)
+        self.check_text(value)
+        if not isinstance(value, (str, int, float, bool, type(None), list, tuple, dict)):
+            value = repr(value)
+        return self.guard(format, value, spec)
+
+    def comprehension(self, node: ast.AST, scope: list[dict]) -> object:
+        inner = [*scope, {}]  # a comprehension has its own scope; it reads enclosing names
+        results: list = []
+
+        def walk(generators: list[ast.comprehension]) -> None:
+            if not generators:
+                if isinstance(node, ast.DictComp):
+                    results.append((self.eval(node.key, inner), self.eval(node.value, inner)))
+                else:
+                    results.append(self.eval(node.elt, inner))
+                if len(results) > self.budgets.sequence:
+                    self.sized(range(len(results)))
+                return
+            first, rest = generators[0], generators[1:]
+            for item in self.iterate(self.eval(first.iter, inner)):
+                self.tick(first)
+                self.assign(first.target, item, inner)
+                if all(self.truth(self.eval(cond, inner)) for cond in first.ifs):
+                    walk(rest)
+
+        walk(node.generators)
+        if isinstance(node, ast.DictComp):
+            return self.guard(dict, results)
+        if isinstance(node, ast.SetComp):
+            return self.guard(set, results)
+        return results  # a generator expression is evaluated eagerly into a list
+
+    # ----------------------------------------------------------------- calls
+
+    def call(self, node: ast.Call, scope: list[dict]) -> object:
+        function = self.eval(node.func, scope)
+        args = [self.eval(a, scope) for a in node.args]
+        kwargs = {k.arg: self.eval(k.value, scope) for k in node.keywords}
+        self.line = node.lineno
+        if isinstance(function, (PlanFunction, Provided)):
+            return function(*args, **kwargs)
+        if function is self.builtins.get("print"):
+            for a in args:
+                self.check_text(a)
+            text = " ".join(str(a) for a in args) + "\n"
+            self.printed_chars += len(text)
+            if self.printed_chars > self.budgets.printed:
+                raise BudgetExceeded("SizeLimitExceeded", f"the plan printed more than {self.budgets.printed} "
+                                     "characters", node.lineno)
+            self.printed.append(text)
+            return None
+        if function is self.builtins.get("range"):
+            return self.sized(self.guard(range, *args))
+        if function is self.builtins.get("sum") and (len(args) > 1 or kwargs):
+            raise PlanError("TypeError", "sum() takes one list of numbers in a plan", node.lineno, TypeError)
+        if any(function is self.builtins.get(name) for name in WORK_BUILTINS):
+            for a in [*args, *kwargs.values()]:
+                self.check_text(a)  # bounds the native work of one call (sorting nested lists, str of a big dict)
+        if isinstance(node.func, ast.Attribute) and getattr(function, "__name__", "") in ("join", "replace"):
+            self.check_string_method(function, args)
+        result = self.sized(self.guard(function, *args, **kwargs))
+        if isinstance(node.func, ast.Attribute):
+            self.sized(getattr(function, "__self__", None))  # a mutating method may have grown its object
+        return result
+
+    def check_string_method(self, method: Callable, args: list) -> None:
+        target = getattr(method, "__self__", None)
+        if not isinstance(target, str):
+            return
+        if method.__name__ == "join" and args:
+            items = self.iterate(args[0])
+            if sum(len(x) if isinstance(x, str) else 0 for x in items) + len(target) * len(items) > self.budgets.sequence:
+                raise self.too_big("this join")
+        if method.__name__ == "replace" and len(args) >= 2 and all(isinstance(a, str) for a in args[:2]):
+            count = target.count(args[0]) if args[0] else len(target) + 1
+            if len(target) + count * len(args[1]) > self.budgets.sequence:
+                raise self.too_big("this replace")
+
+    def call_plan_function(self, fn: PlanFunction, args: list, kwargs: dict, line: int | None) -> object:
+        params = [a.arg for a in fn.node.args.args]
+        if len(args) > len(params):
+            raise PlanError("TypeError", f"{fn.name}() takes {len(params)} arguments, got {len(args)}", self.line, TypeError)
+        frame: dict[str, object] = dict(zip(params, args))
+        for name, value in kwargs.items():
+            if name not in params or name in frame:
+                raise PlanError("TypeError", f"{fn.name}() got an unexpected or repeated argument {name!r}",
+                                self.line, TypeError)
+            frame[name] = value
+        for name, default in zip(params[len(params) - len(fn.defaults):], fn.defaults):
+            frame.setdefault(name, default)
+        missing = [p for p in params if p not in frame]
+        if missing:
+            raise PlanError("TypeError", f"{fn.name}() is missing argument {missing[0]!r}", self.line, TypeError)
+        self.depth += 1
+        if self.depth > self.budgets.recursion:
+            raise BudgetExceeded("RecursionBudgetExceeded", f"plan calls nested deeper than {self.budgets.recursion}",
+                                 self.line)
+        try:
+            if isinstance(fn.node, ast.Lambda):
+                return self.eval(fn.node.body, [*fn.scope, frame])
+            self.exec_block(fn.node.body, [*fn.scope, frame])
+            return None
+        except _Return as ret:
+            return ret.value
+        finally:
+            self.depth -= 1
+
+    def guard(self, function: Callable, *args: object, **kwargs: object) -> object:
+        """Run a Python operation for the plan, turning Python's own errors into PlanErrors."""
+        try:
+            return function(*args, **kwargs)
+        except (BudgetExceeded, PlanError, _Return, _Break, _Continue):
+            raise
+        except RecursionError:
+            raise BudgetExceeded("RecursionBudgetExceeded", "the plan nested too deeply", self.line) from None
+        except (ArithmeticError, LookupError, TypeError, ValueError, AttributeError, MemoryError) as exc:
+            raise PlanError(type(exc).__name__, str(exc), self.line, type(exc)) from None
+
+
+def _nested(value: object) -> bool:
+    """A list/tuple/set/dict whose first element is itself a container."""
+    if isinstance(value, dict):
+        value = list(value.values())[:1]
+    elif isinstance(value, set):
+        value = list(value)[:1]
+    return isinstance(value, (list, tuple)) and bool(value) and isinstance(value[0], (list, tuple, dict, set))
+
+
+def _as_load(target: ast.AST) -> ast.AST:
+    copy = ast.parse(ast.unparse(target), mode="eval").body
+    ast.copy_location(copy, target)
+    return copy
+
+
+def _exception_names(builtins: dict) -> set[str]:
+    return {n for n, v in builtins.items() if isinstance(v, type) and issubclass(v, BaseException)}
+
+
+def _plain_spec(spec: str) -> bool:
+    match = re.fullmatch(r"[<>^=]?[+\- ]?0?(\d{0,2})(,)?(\.\d{1,2})?[bdeEfFgGnosxX%]?", spec)
+    return match is not None
+
+
+def _plain(value: object) -> object:
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, (str, int, float, bool, type(None))):
+        return value
+    return repr(value)
