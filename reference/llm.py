@@ -24,6 +24,13 @@ class LLMError(RuntimeError):
 class Message:
     role: str  # "system" | "user" | "assistant"
     content: str
+    images: tuple[str, ...] = ()  # PNG data URLs, for a vision model (DAHLIA's reporter)
+
+    def to_json(self) -> dict:
+        data = {"role": self.role, "content": self.content}
+        if self.images:
+            data["images"] = list(self.images)
+        return data
 
 
 @dataclass(frozen=True)
@@ -46,12 +53,13 @@ class LLMRequest:
             raise ValueError(f"LLMRequest: n must be at least 1, got {self.n}")
 
     def to_json(self) -> dict:
-        return {"messages": [{"role": m.role, "content": m.content} for m in self.messages],
+        return {"messages": [m.to_json() for m in self.messages],
                 "purpose": self.purpose, "n": self.n, "temperature": self.temperature, "seed": self.seed}
 
     @staticmethod
     def from_json(data: dict) -> LLMRequest:
-        return LLMRequest(tuple(Message(m["role"], m["content"]) for m in data["messages"]), data["purpose"],
+        return LLMRequest(tuple(Message(m["role"], m["content"], tuple(m.get("images", ()))) for m in data["messages"]),
+                          data["purpose"],
                           int(data["n"]), float(data["temperature"]), int(data["seed"]))
 
     def key(self) -> str:

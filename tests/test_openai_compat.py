@@ -1,0 +1,157 @@
+"""The OpenAI-compatible client against a fake server on 127.0.0.1 started inside the test run (no network)."""
+
+import json
+import socket
+import threading
+import time
+from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+
+import pytest
+
+from llm_stub.openai_compat import OpenAICompatLLM, png_data_url
+from reference.llm import LLMError, LLMRequest, Message, chat
+
+
+class FakeServer:
+    """Answers POST /v1/chat/completions from a script of (status, headers, body) replies; records requests."""
+
+    def __init__(self):
+        self.replies, self.requests, self.headers = [], [], []
+        server = self
+
+        class Handler(BaseHTTPRequestHandler):
+            def do_POST(self):
+                length = int(self.headers.get("Content-Length", 0))
+                server.requests.append(json.loads(self.rfile.read(length)))
+                server.headers.append(dict(self.headers))
+                status, headers, body = server.replies.pop(0) if server.replies else (200, {}, server.echo())
+                if status == "sleep":
+                    time.sleep(headers)
+                    status, headers, body = 200, {}, server.echo()
+                payload = body if isinstance(body, bytes) else json.dumps(body).encode()
+                self.send_response(status)
+                for key, value in headers.items():
+                    self.send_header(key, value)
+                self.send_header("Content-Length", str(len(payload)))
+                self.end_headers()
+                self.wfile.write(payload)
+
+            def log_message(self, *args):
+                pass
+
+        self.httpd = ThreadingHTTPServer(("127.0.0.1", 0), Handler)
+        self.url = f"http://127.0.0.1:{self.httpd.server_address[1]}/v1"
+        self.thread = threading.Thread(target=self.httpd.serve_forever, daemon=True)
+        self.thread.start()
+
+    def echo(self):
+        last = self.requests[-1]
+        return {"choices": [{"message": {"content": f"answer {i} seed {last['seed']}"}} for i in range(last["n"])]}
+
+    def close(self):
+        self.httpd.shutdown()
+        self.httpd.server_close()
+
+
+@pytest.fixture
+def server():
+    s = FakeServer()
+    yield s
+    s.close()
+
+
+def request(n=1):
+    return LLMRequest(chat("sys", "Goal: test"), "plan", n=n, temperature=0.7, seed=5)
+
+
+def client(url, **kw):
+    return OpenAICompatLLM(url, "test-model", sleep=lambda s: None, **kw)
+
+
+def test_a_plain_call_sends_model_messages_n_temperature_seed(server, monkeypatch):
+    monkeypatch.setenv("LHREF_TEST_KEY", "sk-secret")
+    llm = OpenAICompatLLM(server.url, "test-model", api_key_env="LHREF_TEST_KEY")
+    assert llm.complete(request(n=2)).texts == ("answer 0 seed 5", "answer 1 seed 5")
+    sent = server.requests[0]
+    assert sent == {"model": "test-model", "messages": [{"role": "system", "content": "sys"},
+                                                        {"role": "user", "content": "Goal: test"}],
+                    "n": 2, "temperature": 0.7, "seed": 5}
+    assert server.headers[0]["Authorization"] == "Bearer sk-secret"
+    assert "sk-secret" not in repr(llm.__dict__.get("url")) and "sk-secret" not in json.dumps(sent)
+
+
+def test_a_server_that_ignores_n_is_asked_once_per_sample(server):
+    server.replies = [(200, {}, {"choices": [{"message": {"content": "only"}}]})]
+    texts = client(server.url).complete(request(n=3)).texts
+    assert texts == ("only", "answer 0 seed 6", "answer 0 seed 7")
+    assert [r["n"] for r in server.requests] == [3, 1, 1]
+
+
+def test_429_is_retried_honouring_retry_after(server):
+    waits = []
+    server.replies = [(429, {"Retry-After": "2"}, {"error": {"message": "slow down"}})]
+    llm = OpenAICompatLLM(server.url, "m", sleep=waits.append)
+    assert llm.complete(request()).texts == ("answer 0 seed 5",)
+    assert waits == [2.0]
+
+
+def test_5xx_is_retried_then_reported(server):
+    server.replies = [(503, {}, {"error": {"message": "overloaded"}})] * 3
+    with pytest.raises(LLMError, match=r"HTTP 503 from .*: overloaded$"):
+        client(server.url).complete(request())
+    assert len(server.requests) == 3  # the first try and two retries
+
+
+def test_an_http_error_reports_the_servers_message_at_once(server):
+    server.replies = [(401, {}, {"error": {"message": "invalid api key"}})]
+    with pytest.raises(LLMError, match="HTTP 401 from .*: invalid api key"):
+        client(server.url).complete(request())
+    assert len(server.requests) == 1
+
+
+def test_a_non_json_body_is_a_clear_error(server):
+    server.replies = [(200, {}, b"<html>oops</html>")]
+    with pytest.raises(LLMError, match="is not JSON: '<html>oops</html>'"):
+        client(server.url).complete(request())
+
+
+def test_missing_choices_is_a_clear_error(server):
+    server.replies = [(200, {}, {"id": "x"})]
+    with pytest.raises(LLMError, match="has no 'choices' list"):
+        client(server.url).complete(request())
+
+
+def test_fewer_choices_than_asked_is_a_clear_error(server):
+    server.replies = [(200, {}, {"choices": [{"message": {"content": "a"}}, {"message": {"content": "b"}}]})]
+    with pytest.raises(LLMError, match="asked .* for 3 choices, got 2"):
+        client(server.url).complete(request(n=3))
+
+
+def test_a_timeout_is_a_clear_error(server):
+    server.replies = [("sleep", 1.0, None)]
+    with pytest.raises(LLMError, match="within 0.2 s"):
+        client(server.url, timeout=0.2, retries=0).complete(request())
+
+
+def test_a_refused_connection_gives_up_within_a_few_seconds():
+    sock = socket.socket()
+    sock.bind(("127.0.0.1", 0))
+    port = sock.getsockname()[1]
+    sock.close()  # nothing listens there now
+    start = time.monotonic()
+    with pytest.raises(LLMError, match="connection refused"):
+        OpenAICompatLLM(f"http://127.0.0.1:{port}/v1", "m").complete(request())
+    assert time.monotonic() - start < 5
+
+
+def test_images_are_sent_as_image_url_parts(server):
+    url = png_data_url(b"\x89PNG fake")
+    req = LLMRequest((Message("user", "What changed?", (url,)),), "report")
+    client(server.url).complete(req)
+    assert server.requests[0]["messages"][0]["content"] == [
+        {"type": "text", "text": "What changed?"}, {"type": "image_url", "image_url": {"url": url}}]
+
+
+def test_a_bad_base_url_is_refused():
+    with pytest.raises(LLMError, match="must start with http"):
+        OpenAICompatLLM("localhost:8000", "m")
