@@ -12,7 +12,6 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from reference.embedding import sim
 
 # Defaults, each a decision recorded in docs/spec-notes.md ("A* cost defaults").
 ALPHA = 0.5  # Eq. 2 and Eq. 6 share one alpha, as the paper writes both with the same symbol
@@ -46,22 +45,25 @@ def softmax_weights(similarities: Sequence[float], temperature: float = TEMPERAT
     return [e / total for e in exps]
 
 
-def c_path(history: Sequence[float], expert_histories: Sequence[Sequence[float]], weights: Sequence[float]) -> float:
+def c_path(similarities: Sequence[float], weights: Sequence[float]) -> float:
     """TTA* Eq. 3: C_path(H_n, G) = 1 - sum_i w_i * sim(E(H_n), E(H_tau_i)) over D_rel.
 
-    ``history`` is E(H_n), ``expert_histories`` the E(H_tau_i) of D_rel, ``weights``
-    their Eq. 4 weights. An empty D_rel has no consistent path: C_path = 1.
+    ``similarities`` are sim(E(H_n), E(H_tau_i)) for the trajectories of D_rel and
+    ``weights`` their Eq. 4 weights. An empty D_rel has no consistent path: C_path = 1.
     """
-    if len(expert_histories) != len(weights):
+    if len(similarities) != len(weights):
         raise ValueError("c_path: one weight per expert trajectory")
-    return 1.0 - math.fsum(w * sim(history, h) for w, h in zip(weights, expert_histories))
+    return 1.0 - math.fsum(w * s for w, s in zip(weights, similarities))
 
 
-def c_state(observation: Sequence[float], state_set: Sequence[Sequence[float]]) -> float:
-    """TTA* Eq. 5: C_state(s_n, G) = 1 - max_{s_tau in S} sim(obs(s_n), obs(s_tau)); S empty gives 1."""
-    if not state_set:
+def c_state(similarities: Sequence[float]) -> float:
+    """TTA* Eq. 5: C_state(s_n, G) = 1 - max_{s_tau in S} sim(obs(s_n), obs(s_tau)); S empty gives 1.
+
+    ``similarities`` are sim(obs(s_n), obs(s_tau)) for every s_tau in S.
+    """
+    if not similarities:
         return EMPTY_STATE_SET_COST
-    return 1.0 - max(sim(observation, s) for s in state_set)
+    return 1.0 - max(similarities)
 
 
 def g(path_cost: float, state_cost: float, alpha: float = ALPHA) -> float:

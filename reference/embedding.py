@@ -104,6 +104,30 @@ def cosine(u: Sequence[float], v: Sequence[float]) -> float:
     return math.fsum(x * y for x, y in zip(u, v)) / math.sqrt(uu * vv)
 
 
+class Indexed:
+    """A vector kept for repeated comparison: its non-zero entries and its length, computed once.
+
+    ``Indexed(v).sim(q)`` equals ``sim(v, q)`` (up to float rounding) at a fraction of the cost for
+    sparse vectors such as hashgram's, which is what makes scanning all of D_expert cheap.
+    """
+
+    __slots__ = ("pairs", "length")
+
+    def __init__(self, vector: Sequence[float]) -> None:
+        self.pairs = tuple((i, x) for i, x in enumerate(vector) if x != 0.0)
+        self.length = math.sqrt(math.fsum(x * x for _, x in self.pairs))
+
+    def sim(self, query: Sequence[float], query_length: float) -> float:
+        if self.length == 0.0 or query_length == 0.0:
+            return 0.0
+        dot = sum(x * query[i] for i, x in self.pairs)  # fixed order: deterministic
+        return min(1.0, max(0.0, dot / (self.length * query_length)))
+
+
+def length(vector: Sequence[float]) -> float:
+    return math.sqrt(math.fsum(x * x for x in vector))
+
+
 def sim(u: Sequence[float], v: Sequence[float]) -> float:
     """sim(.) of TTA* Eq. 3-5: cosine similarity clipped to [0, 1] (a no-op for ``hashgram-v1``)."""
     return min(1.0, max(0.0, cosine(u, v)))

@@ -25,7 +25,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from reference import costs
-from reference.embedding import Embedder, Vector, sim
+from reference.embedding import Embedder, Indexed, Vector, length
 
 TOP_K = 8
 SIMILAR = 0.6
@@ -82,9 +82,9 @@ class ExpertIndex:
         self.embedder = embedder
         self.top_k, self.temperature, self.alpha = top_k, temperature, alpha
         self.keys = [tuple(action_key(a) for a in s.actions) for s in self.segments]
-        self.goal_vectors = embedder.embed([s.subtask for s in self.segments])
-        self.history_vectors = embedder.embed([history_text(s.actions) for s in self.segments])
-        self.state_vectors = [embedder.embed(list(s.observations)) for s in self.segments]
+        self.goal_vectors = [Indexed(v) for v in embedder.embed([s.subtask for s in self.segments])]
+        self.history_vectors = [Indexed(v) for v in embedder.embed([history_text(s.actions) for s in self.segments])]
+        self.state_vectors = [[Indexed(v) for v in embedder.embed(list(s.observations))] for s in self.segments]
         self.containing: dict[str, list[int]] = {}  # action key -> segments that contain it, in D_expert order
         for i, keys in enumerate(self.keys):
             for key in sorted(set(keys)):
@@ -93,10 +93,11 @@ class ExpertIndex:
     def relevant(self, subtask: str, start_observation: str) -> Relevant:
         """D_rel (Eq. 3) and its weights (Eq. 4) for a subtask that starts in ``start_observation``."""
         goal_vec, obs_vec = self.embedder.embed([subtask, start_observation])
+        goal_len, obs_len = length(goal_vec), length(obs_vec)
         ranked = []
         for i in range(len(self.segments)):
-            goal_sim = sim(goal_vec, self.goal_vectors[i])
-            state_sim = sim(obs_vec, self.state_vectors[i][0])
+            goal_sim = self.goal_vectors[i].sim(goal_vec, goal_len)
+            state_sim = self.state_vectors[i][0].sim(obs_vec, obs_len)
             ranked.append((-(goal_sim + state_sim) / 2.0, i, goal_sim))
         ranked.sort()
         chosen = ranked[: self.top_k]
@@ -104,7 +105,7 @@ class ExpertIndex:
         return Relevant(tuple(i for _, i, _ in chosen), goal_sims,
                         tuple(costs.softmax_weights(goal_sims, self.temperature)) if chosen else ())
 
-    def state_set(self, rel: Relevant, parent_length: int, action: str) -> list[Vector]:
+    def state_set(self, rel: Relevant, parent_length: int, action: str) -> list[Indexed]:
         """S of Eq. 5: D_rel observations at the parent's trajectory length or before the same action."""
         key = action_key(action)
         out = []
@@ -117,9 +118,10 @@ class ExpertIndex:
     def d_prog(self, subtask: str, action: str) -> tuple[list[tuple[str, ...]], str]:
         """D_prog of Eq. 9 for ``action``, reduced to the class that C_key uses, and that class's name."""
         goal_vec = self.embedder.embed([subtask])[0]
+        goal_len = length(goal_vec)
         classes: dict[str, list[tuple[str, ...]]] = {"similar": [], "miscellaneous": [], "dissimilar": []}
         for i in self.containing.get(action_key(action), []):
-            s = sim(goal_vec, self.goal_vectors[i])
+            s = self.goal_vectors[i].sim(goal_vec, goal_len)
             name = "similar" if s >= SIMILAR else "dissimilar" if s < DISSIMILAR else "miscellaneous"
             classes[name].append(self.keys[i])
         for name in ("similar", "miscellaneous"):
@@ -136,8 +138,10 @@ class ExpertIndex:
         action would be taken (it is tried only when the node is popped).
         """
         h_vec, obs_vec = self.embedder.embed([history_text([*history, action]), observation])
-        path = costs.c_path(h_vec, [self.history_vectors[i] for i in rel.indices], rel.weights) if rel.indices else 1.0
-        state = costs.c_state(obs_vec, self.state_set(rel, len(history), action))
+        h_len, obs_len = length(h_vec), length(obs_vec)
+        path_sims = [self.history_vectors[i].sim(h_vec, h_len) for i in rel.indices]
+        path = costs.c_path(path_sims, rel.weights)
+        state = costs.c_state([s.sim(obs_vec, obs_len) for s in self.state_set(rel, len(history), action)])
         past = costs.g(path, state, self.alpha)
         act = costs.c_action(future_lengths)
         key = costs.c_key(action_key(action), self.d_prog(subtask, action)[0])

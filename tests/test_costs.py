@@ -38,22 +38,17 @@ def test_softmax_weights_sum_to_one(sims, temperature):
 def test_low_temperature_selects_the_most_similar(sims):
     weights = costs.softmax_weights(sims, 1e-6)
     top = max(sims)
-    winners = [i for i, s in enumerate(sims) if s == top]
-    for i, w in enumerate(weights):
-        if i in winners:
-            assert w == pytest.approx(1 / len(winners))
-        elif top - sims[i] > 1e-3:
-            assert w == pytest.approx(0.0, abs=1e-12)
+    near_top = [w for s, w in zip(sims, weights) if top - s <= 1e-3]
+    assert math.fsum(near_top) == pytest.approx(1.0)  # all the weight on the most similar
+    exact = [w for s, w in zip(sims, weights) if s == top]
+    assert all(w == pytest.approx(exact[0]) for w in exact)  # ties share it equally
 
 
-vectors = st.lists(st.floats(0.0, 1.0), min_size=4, max_size=4)
-
-
-@given(vectors, st.lists(vectors, max_size=5), st.data())
-def test_every_cost_lies_in_the_unit_interval(history, experts, data):
-    weights = costs.softmax_weights([data.draw(unit) for _ in experts]) if experts else []
-    assert 0.0 <= costs.c_path(history, experts, weights) <= 1.0 + 1e-12
-    assert 0.0 <= costs.c_state(history, experts) <= 1.0
+@given(st.lists(unit, max_size=8), st.data())
+def test_every_cost_lies_in_the_unit_interval(similarities, data):
+    weights = costs.softmax_weights([data.draw(unit) for _ in similarities]) if similarities else []
+    assert 0.0 <= costs.c_path(similarities, weights) <= 1.0 + 1e-12
+    assert 0.0 <= costs.c_state(similarities) <= 1.0
     assert 0.0 <= costs.c_action(data.draw(st.lists(st.integers(0, 100), max_size=5))) <= 1.0
     alpha = data.draw(unit)
     a, b = data.draw(unit), data.draw(unit)
@@ -79,9 +74,9 @@ def test_c_key_uses_the_last_occurrence_with_a_1_based_index():
 
 
 def test_empty_sets_take_their_documented_costs():
-    assert costs.c_state([1.0, 0.0], []) == costs.EMPTY_STATE_SET_COST
+    assert costs.c_state([]) == costs.EMPTY_STATE_SET_COST
     assert costs.c_action([]) == costs.NO_FUTURE_COST
-    assert costs.c_path([1.0], [], []) == 1.0
+    assert costs.c_path([], []) == 1.0
 
 
 def test_f_is_g_plus_h():

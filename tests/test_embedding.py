@@ -47,3 +47,10 @@ def test_identical_texts_are_fully_similar_and_the_empty_text_is_zero():
 def test_embedder_caches_and_matches_the_function():
     e = HashGramEmbedder()
     assert e.embed(["a b", "a b"]) == [hashgram("a b")] * 2
+
+
+@given(st.text(max_size=40), st.text(max_size=40))
+def test_indexed_similarity_equals_plain_similarity(a, b):
+    from reference.embedding import Indexed, length
+    u, v = hashgram(a), hashgram(b)
+    assert abs(Indexed(u).sim(v, length(v)) - sim(u, v)) < 1e-12

@@ -70,13 +70,13 @@ def run_c_path(data):
     weights = _checked(costs.softmax_weights, goal_sims, _get(data, "temperature", float)) if relevant else []
     return {"goal_similarities": goal_sims, "weights": weights,
             "history_similarities": [sim(history_vec, v) for v in expert_vecs],
-            "value": costs.c_path(history_vec, expert_vecs, weights)}
+            "value": costs.c_path([sim(history_vec, v) for v in expert_vecs], weights)}
 
 
 def run_c_state(data):
     e = _embedder(data)
     obs = e.embed([_get(data, "observation", str)])[0]
-    return {"value": costs.c_state(obs, e.embed(_strings(data, "state_set")))}
+    return {"value": costs.c_state([sim(obs, s) for s in e.embed(_strings(data, "state_set"))])}
 
 
 def run_g(data):
