@@ -53,6 +53,9 @@ def main(argv: list[str] | None = None) -> int:
     except CommandError as exc:
         print(f"lhref: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except BrokenPipeError:  # the reader went away (`lhref ... | head`): nothing left to say
+        sys.stderr.close()
+        return 0
     except OSError as exc:
         print(f"lhref: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "), file=sys.stderr)
         return EXIT_BAD_INPUT

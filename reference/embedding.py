@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import hashlib
 import math
+import operator
 import re
 from collections.abc import Sequence
 from typing import Protocol
@@ -111,16 +112,17 @@ class Indexed:
     sparse vectors such as hashgram's, which is what makes scanning all of D_expert cheap.
     """
 
-    __slots__ = ("pairs", "length")
+    __slots__ = ("indices", "values", "length")
 
     def __init__(self, vector: Sequence[float]) -> None:
-        self.pairs = tuple((i, x) for i, x in enumerate(vector) if x != 0.0)
-        self.length = math.sqrt(math.fsum(x * x for _, x in self.pairs))
+        self.indices = tuple(i for i, x in enumerate(vector) if x != 0.0)
+        self.values = tuple(vector[i] for i in self.indices)
+        self.length = math.sqrt(math.fsum(x * x for x in self.values))
 
     def sim(self, query: Sequence[float], query_length: float) -> float:
         if self.length == 0.0 or query_length == 0.0:
             return 0.0
-        dot = sum(x * query[i] for i, x in self.pairs)  # fixed order: deterministic
+        dot = sum(map(operator.mul, self.values, map(query.__getitem__, self.indices)))  # fixed order
         return min(1.0, max(0.0, dot / (self.length * query_length)))
 
 

@@ -82,7 +82,11 @@ class ExpertIndex:
         self.embedder = embedder
         self.top_k, self.temperature, self.alpha = top_k, temperature, alpha
         self.keys = [tuple(action_key(a) for a in s.actions) for s in self.segments]
-        self.goal_vectors = [Indexed(v) for v in embedder.embed([s.subtask for s in self.segments])]
+        unique_goals = sorted({s.subtask for s in self.segments})
+        by_text = dict(zip(unique_goals, (Indexed(v) for v in embedder.embed(unique_goals))))
+        self.goal_vectors = [by_text[s.subtask] for s in self.segments]
+        self.goal_groups = [(text, by_text[text], [i for i, s in enumerate(self.segments) if s.subtask == text])
+                            for text in unique_goals]
         self.history_vectors = [Indexed(v) for v in embedder.embed([history_text(s.actions) for s in self.segments])]
         self.state_vectors = [[Indexed(v) for v in embedder.embed(list(s.observations))] for s in self.segments]
         self.containing: dict[str, list[int]] = {}  # action key -> segments that contain it, in D_expert order
@@ -94,12 +98,19 @@ class ExpertIndex:
         """D_rel (Eq. 3) and its weights (Eq. 4) for a subtask that starts in ``start_observation``."""
         goal_vec, obs_vec = self.embedder.embed([subtask, start_observation])
         goal_len, obs_len = length(goal_vec), length(obs_vec)
-        ranked = []
-        for i in range(len(self.segments)):
-            goal_sim = self.goal_vectors[i].sim(goal_vec, goal_len)
-            state_sim = self.state_vectors[i][0].sim(obs_vec, obs_len)
-            ranked.append((-(goal_sim + state_sim) / 2.0, i, goal_sim))
-        ranked.sort()
+        # Exact top-K by (goal + state) / 2, ties by index, without scoring every segment: visit segments
+        # by decreasing goal similarity and stop once even a perfect state match could not enter the top K.
+        by_goal = sorted(((vec.sim(goal_vec, goal_len), members) for _, vec, members in self.goal_groups),
+                         key=lambda item: -item[0])
+        ranked: list[tuple[float, int, float]] = []
+        for goal_sim, members in by_goal:
+            if len(ranked) >= self.top_k and -(goal_sim + 1.0) / 2.0 > ranked[self.top_k - 1][0]:
+                break
+            for i in members:
+                state_sim = self.state_vectors[i][0].sim(obs_vec, obs_len)
+                ranked.append((-(goal_sim + state_sim) / 2.0, i, goal_sim))
+            ranked.sort()
+            del ranked[self.top_k:]
         chosen = ranked[: self.top_k]
         goal_sims = tuple(goal_sim for _, _, goal_sim in chosen)
         return Relevant(tuple(i for _, i, _ in chosen), goal_sims,
@@ -120,8 +131,12 @@ class ExpertIndex:
         goal_vec = self.embedder.embed([subtask])[0]
         goal_len = length(goal_vec)
         classes: dict[str, list[tuple[str, ...]]] = {"similar": [], "miscellaneous": [], "dissimilar": []}
+        goal_sims: dict[int, float] = {}  # segments share goal vectors: compute each similarity once
         for i in self.containing.get(action_key(action), []):
-            s = self.goal_vectors[i].sim(goal_vec, goal_len)
+            vec = self.goal_vectors[i]
+            s = goal_sims.get(id(vec))
+            if s is None:
+                s = goal_sims[id(vec)] = vec.sim(goal_vec, goal_len)
             name = "similar" if s >= SIMILAR else "dissimilar" if s < DISSIMILAR else "miscellaneous"
             classes[name].append(self.keys[i])
         for name in ("similar", "miscellaneous"):

@@ -123,3 +123,19 @@ def test_a_matching_expert_action_scores_better_than_an_unseen_one():
 
 def test_action_key_drops_instance_ids():
     assert action_key("[PutIn] <plate> (12) <dishwasher> (1.7)") == "[PutIn] <plate> <dishwasher>"
+
+
+@given(st.lists(st.tuples(st.sampled_from(["Acquire(plate, cabinet)", "Acquire(cup, fridge)", "Navigate(kitchen)",
+                                           "Place(plate, sink)", "Open(fridge)"]),
+                          st.sampled_from(["kitchen: fridge, plate", "bedroom: bed", "kitchen: cabinet", "bathroom"])),
+                max_size=30),
+       st.integers(1, 10), st.sampled_from(["Acquire(plate, fridge)", "Open(cabinet)", "Navigate(bedroom)"]))
+def test_d_rel_is_the_exact_top_k_by_mean_similarity(rows, top_k, subtask):
+    from reference.embedding import hashgram, sim
+    segments = [ExpertSegment("g", goal, ("[Walk] <x> (1)",), (obs, obs)) for goal, obs in rows]
+    index = ExpertIndex(segments, HashGramEmbedder(), top_k=top_k)
+    start = "kitchen: fridge, cabinet"
+    rel = index.relevant(subtask, start)
+    brute = sorted(range(len(segments)), key=lambda i: (-(sim(hashgram(subtask), hashgram(segments[i].subtask))
+                                                          + sim(hashgram(start), hashgram(segments[i].observations[0]))) / 2, i))
+    assert list(rel.indices) == brute[:top_k]

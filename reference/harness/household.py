@@ -1,0 +1,88 @@
+"""The household world behind the TTA* agent's protocol, the task fixtures, and D_expert.
+
+`AgentWorld` adapts `worlds.household.HouseholdWorld` to `reference.tta.HouseholdWorld`:
+the agent's observation text is the world's partial observation plus the apartment's room
+list (``rooms: kitchen (2); ...``): a VirtualHome agent knows the rooms and their ids, never
+their contents (docs/spec-notes.md, "H1").
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+from reference.embedding import HashGramEmbedder
+from reference.expert import ExpertIndex, ExpertSegment
+from worlds.household.errors import HouseholdError
+from worlds.household.fixtures import known_split, load_expert, load_tasks
+from worlds.household.tasks import task_world
+
+
+class AgentWorld:
+    def __init__(self, world) -> None:
+        self.world = world
+        graph = world.initial.graph
+        rooms = sorted((graph.nodes[r].class_name, r) for r in graph.rooms)
+        self.rooms_line = "rooms: " + "; ".join(f"{name} ({i})" for name, i in rooms)
+        self._texts: dict = {}
+
+    def observation_text(self, state) -> str:
+        text = self._texts.get(state)
+        if text is None:
+            text = self._texts[state] = self.world.observe(state).text + "\n" + self.rooms_line
+        return text
+
+    def attempt(self, state, action: str):
+        return self.world.attempt(state, action)
+
+    def subtask_done(self, state, subtask: str) -> bool:
+        try:
+            return self.world.subtask_done(state, subtask)
+        except HouseholdError as exc:
+            raise ValueError(str(exc)) from None
+
+    def goal_status(self, state) -> tuple[int, int]:
+        status = self.world.goal_status(state)
+        satisfied = sum(min(s, r) for s, r in zip(status.satisfied, status.required))
+        return satisfied, sum(status.required)
+
+
+class TaskError(ValueError):
+    """No such split, difficulty or task index."""
+
+
+@lru_cache(maxsize=None)
+def tasks(split: str, difficulty: str) -> tuple[dict, ...]:
+    if not known_split(split, difficulty):
+        raise TaskError(f"unknown split {split!r} / difficulty {difficulty!r}")
+    return tuple(load_tasks(split, difficulty))
+
+
+def task(split: str, difficulty: str, index: int) -> dict:
+    pool = tasks(split, difficulty)
+    if not 0 <= index < len(pool):
+        raise TaskError(f"task index {index} is out of range: {split}/{difficulty} has {len(pool)} tasks (0-{len(pool) - 1})")
+    return pool[index]
+
+
+def agent_world(record: dict) -> tuple[AgentWorld, object]:
+    world = task_world(record)
+    return AgentWorld(world), world.reset()
+
+
+def expert_segments(records: list[dict]) -> list[ExpertSegment]:
+    """D_expert as per-subtask segments with the observation before each action (docs/spec-notes.md C1)."""
+    out = []
+    for record in records:
+        observations = [record["initial_observation"]] + [s["observation"] for s in record["steps"]]
+        actions = [s["action"] for s in record["steps"]]
+        for seg in record["segments"]:
+            start, end = seg["start"], seg["end"]
+            out.append(ExpertSegment(record["goal_text"], seg["subtask"], tuple(actions[start:end]),
+                                     tuple(observations[start:end + 1])))
+    return out
+
+
+@lru_cache(maxsize=1)
+def expert_index() -> ExpertIndex:
+    """D_expert embedded once per process (TTA* Sec. IV-A: 550 oracle trajectories of the training split)."""
+    return ExpertIndex(expert_segments(load_expert()), HashGramEmbedder())

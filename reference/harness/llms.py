@@ -1,0 +1,38 @@
+"""Building the LLM a command asked for: ``--llm scripted | replay:FILE | openai:URL`` and ``--record FILE``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from llm_stub.recorded import RecordingLLM, ReplayLLM
+from reference.llm import LLMError, MeteredLLM
+
+
+def add_llm_arguments(parser) -> None:
+    parser.add_argument("--llm", default="scripted", metavar="SPEC",
+                        help="scripted (default: the deterministic scripted LLM), replay:FILE (answer from a "
+                             "recording), or openai:BASE_URL (an OpenAI-compatible server)")
+    parser.add_argument("--model", default="", help="model name for --llm openai:...")
+    parser.add_argument("--api-key-env", default="OPENAI_API_KEY", metavar="VAR",
+                        help="environment variable holding the API key for --llm openai:... (never printed)")
+    parser.add_argument("--record", type=Path, metavar="FILE", help="append every LLM call to FILE (JSON Lines)")
+
+
+def build_llm(args, scripted_factory) -> MeteredLLM:
+    """The LLM of ``args``, wrapped for recording and metering; LLMError on a bad spec."""
+    spec = args.llm
+    if spec == "scripted":
+        llm = scripted_factory()
+    elif spec.startswith("replay:"):
+        llm = ReplayLLM.from_file(Path(spec[len("replay:"):]))
+    elif spec.startswith("openai:"):
+        from llm_stub.openai_compat import OpenAICompatLLM
+
+        if not args.model:
+            raise LLMError("--llm openai:... needs --model NAME")
+        llm = OpenAICompatLLM(spec[len("openai:"):], args.model, api_key_env=args.api_key_env)
+    else:
+        raise LLMError(f"unknown --llm {spec!r}: expected scripted, replay:FILE or openai:BASE_URL")
+    if args.record:
+        llm = RecordingLLM(llm, args.record)
+    return MeteredLLM(llm)
