@@ -83,8 +83,13 @@ def nodes_by_id(root: Node) -> dict[str, Node]:
     return {node_id: node for node_id, node in preorder(root)}
 
 
-def render_ascii(root: Node, annotate: Callable[[str, Node], str] | None = None) -> str:
-    """The tree as indented ASCII lines; ``annotate(node_id, node)`` adds a prefix to a node's text."""
+def render_ascii(root: Node, annotate: Callable[[str, Node], str] | None = None,
+                 collapse: Callable[[str, Node], bool] | None = None) -> str:
+    """The tree as indented ASCII lines; ``annotate(node_id, node)`` adds a prefix to a node's text.
+
+    A node for which ``collapse(node_id, node)`` is true is shown without its subtree, with a count
+    of the nodes below it.
+    """
     lines = ["(root)"]
     stack: list[tuple[str, Node, str, bool]] = []
     kids = list(root.children())
@@ -93,9 +98,11 @@ def render_ascii(root: Node, annotate: Callable[[str, Node], str] | None = None)
     while stack:
         node_id, node, indent, last = stack.pop()
         note = annotate(node_id, node) if annotate else ""
-        lines.append(f"{indent}{'`-- ' if last else '|-- '}{note}{node.subtask}")
+        folded = collapse is not None and not node.is_leaf and collapse(node_id, node)
+        below = f"  (+{sum(1 for _ in preorder(node)) - 1} below)" if folded else ""
+        lines.append(f"{indent}{'`-- ' if last else '|-- '}{note}{node.subtask}{below}")
         child_indent = indent + ("    " if last else "|   ")
-        kids = list(node.children())
+        kids = [] if folded else list(node.children())
         for i in reversed(range(len(kids))):
             stack.append((_child_id(node_id, i), kids[i], child_indent, i == len(kids) - 1))
     return "\n".join(lines) + "\n"

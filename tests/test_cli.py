@@ -38,22 +38,22 @@ def test_every_subcommand_has_help(capsys, path):
 
 
 def test_python_dash_m_reference_is_lhref():
-    proc = subprocess.run([sys.executable, "-m", "reference", "demo", "--json"], capture_output=True, text=True)
+    proc = subprocess.run([sys.executable, "-m", "reference", "demo", "--fig2", "--json"], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     assert json.loads(proc.stdout)["status"] == "SUCCESS"
 
 
-def test_demo_forces_a_backtrack_and_reports_the_visit_order(capsys):
-    assert main(["demo", "--json"]) == 0
+def test_fig2_demo_forces_a_backtrack_and_reports_the_visit_order(capsys):
+    assert main(["demo", "--fig2", "--json"]) == 0
     trace = json.loads(capsys.readouterr().out)
     assert trace["targets"] == ["0.0", "0.1.0"]
     assert trace["visits"] == ["0", "0.0", "0.1", "0.2", "0.2.0", "0.2.0.0", "0.2.0.0.0"]
     assert trace["outcomes"] == [True, False, False, True, True, True, True]
 
 
-def test_demo_text_shows_the_tree_and_visits(capsys, tmp_path):
+def test_fig2_demo_text_shows_the_tree_and_visits(capsys, tmp_path):
     dot = tmp_path / "tree.dot"
-    assert main(["demo", "--dot", str(dot)]) == 0
+    assert main(["demo", "--fig2", "--dot", str(dot)]) == 0
     out = capsys.readouterr().out
     assert "(root)" in out and "Visit order:" in out and "FAIL Acquire(plate, fridge)" in out
     assert "Status: SUCCESS" in out
@@ -61,7 +61,7 @@ def test_demo_text_shows_the_tree_and_visits(capsys, tmp_path):
 
 
 def test_an_unwritable_dot_path_is_one_line_error():
-    proc = subprocess.run([sys.executable, "-m", "reference", "demo", "--dot", "/nonexistent-dir/x.dot"],
+    proc = subprocess.run([sys.executable, "-m", "reference", "demo", "--fig2", "--dot", "/nonexistent-dir/x.dot"],
                           capture_output=True, text=True)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1

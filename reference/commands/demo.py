@@ -18,18 +18,74 @@ from reference.task_tree import (
 from reference.tree_format import node_ids, render_ascii, render_dot, tree_to_json
 
 
+# A hard Base task on which the scripted LLM's first guess of where the plate is fails and the tree
+# recovers through an alternative branch (tests/test_cli.py checks that this still holds).
+DEMO_TASK = ("base", "hard", 40)
+
+
 def register(sub) -> None:
     parser = sub.add_parser(
-        "demo", help="TTA* Fig. 2: build, expand and execute a task tree with backtracking",
-        description="Builds a task tree from three plan proposals (TTA* Alg. 1), gives the failure-prone "
-                    "Acquire nodes alternative branches (Alg. 2) and executes it depth first with backtracking "
-                    "(Alg. 3) in a scripted world where the plate is on the table, not in the fridge.")
+        "demo", help="a full TTA* episode that recovers through an alternative branch (--fig2: the task tree alone)",
+        description="Runs TTA* on a hard household task with the scripted LLM: three planners' proposals are "
+                    "merged into a task tree (Alg. 1), failure-prone Acquire nodes get alternative branches "
+                    "(Alg. 2), and the tree is executed depth first with backtracking (Alg. 3), each subtask "
+                    "solved by the LLM-proposal A* (Sec. III-B). With --fig2, the task-tree algorithms alone on "
+                    "the paper's Fig. 2 example, in a scripted world where the plate is on the table.")
+    parser.add_argument("--fig2", action="store_true", help="the Fig. 2 task-tree example alone (no world, no LLM)")
     parser.add_argument("--json", action="store_true", help="print the trace as one JSON object instead of text")
     parser.add_argument("--dot", type=Path, metavar="FILE", help="also write the executed tree as Graphviz DOT")
     parser.set_defaults(handler=_demo)
 
 
 def _demo(args) -> int:
+    return _fig2(args) if args.fig2 else _episode(args)
+
+
+def _episode(args) -> int:
+    from llm_stub.household import ScriptedHouseholdLLM
+    from reference.commands.tta import describe, run_episode
+    from reference.llm import MeteredLLM
+    from reference.tree_format import tree_from_json
+
+    llm = MeteredLLM(ScriptedHouseholdLLM())
+    record, result = run_episode(*DEMO_TASK, seed=0, llm=llm)
+    summary = {"task": record["id"], "goal": record["goal_text"], **result.summary(),
+               "llm_calls": llm.calls, "prompt_chars": llm.prompt_chars}
+    story = recovery_story(result)
+    if args.dot:
+        order = {v["id"]: i + 1 for i, v in enumerate(summary["visits"])}
+        root = tree_from_json(summary["tree"])
+        args.dot.write_text(render_dot(root, lambda node_id, node: node.subtask if node_id not in order else
+                                       f"{order[node_id]}. {node.subtask}"), encoding="utf-8")
+    if args.json:
+        print(json.dumps({**summary, "story": story}, sort_keys=True))
+        return 0
+    print(describe(summary, result))
+    print()
+    print("\n".join(story))
+    return 0
+
+
+def recovery_story(result) -> list[str]:
+    """What happened, in plain words, read off the trace."""
+    words = []
+    for failed, following in zip(result.runs, result.runs[1:]):
+        if failed.ok:
+            continue
+        words.append(f"The subtask {failed.subtask} failed: its A* search stopped ({failed.reason}) without reaching "
+                     f"the subtask's goal.")
+        if following.node_id.rpartition(".")[0] == failed.node_id.rpartition(".")[0]:
+            words.append(f"TTA* backtracked to the alternative branch {following.subtask} right beside it"
+                         + (", which succeeded." if following.ok else ", which failed too."))
+        else:
+            words.append(f"TTA* backtracked up the tree and continued with {following.subtask}.")
+    words.append("Subtasks completed before a backtrack were kept, not redone. " +
+                 ("The task was accomplished: every goal condition holds." if result.success else
+                  f"The task was not accomplished (goal conditions met: {result.gcr:.0%})."))
+    return words
+
+
+def _fig2(args) -> int:
     root = construct(examples.PLANS)  # Alg. 1
     constructed = tree_to_json(root)
     is_failure_prone = failure_prone_types(examples.FAILURE_PRONE_TYPES)

@@ -81,7 +81,8 @@ def describe(summary: dict, result) -> str:
 
     lines = [f"Task {summary['task']}: {summary['goal']}", "", "Plan proposals:"]
     lines += [f"  {i}. " + " -> ".join(p) for i, p in enumerate(summary["plans"], start=1)]
-    lines += ["", "Task tree ([visit] outcome):", render_ascii(root, mark)]
+    lines += ["", "Task tree ([visit] outcome; branches never entered are folded):",
+              render_ascii(root, mark, lambda node_id, node: node_id not in order)]
     lines.append("Subtasks:")
     for run in result.runs:
         lines.append(f"  [{run.node_id}] {run.subtask}: {'ok' if run.ok else 'FAILED'} ({run.reason}; "
