@@ -8,7 +8,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 OUTER_RING = {"cli.py", "golden.py", "__main__.py", "testing.py"}  # wiring, vectors, and hypothesis strategies
-OUTER_PACKAGES = {"commands", "suites"}
+OUTER_PACKAGES = {"commands", "suites", "harness"}
 
 
 def imported_modules(path):
