@@ -1,7 +1,7 @@
 """Maximum one-to-one assignment between objects and goal slots.
 
 The originals popped goals one by one with block-specific matches, so the score
-depended on placement order (docs/spec-notes-tabletop.md). Here every goal is
+depended on placement order (docs/spec-notes.md, "Tabletop world"). Here every goal is
 scored on the final state: the number of goals met is the size of a maximum
 bipartite matching between objects and the slots they satisfy (Kuhn's
 augmenting paths, visiting objects and slots in list order, so it is deterministic).
