@@ -18,6 +18,8 @@ def register(sub) -> None:
     parser.add_argument("--difficulty", default="hard", help="simple or hard")
     parser.add_argument("--task", type=int, default=0, help="task index within the split (default 0)")
     parser.add_argument("--seed", type=int, default=0, help="episode seed, passed to every LLM request")
+    parser.add_argument("--embedding", default="hashgram-v1", choices=("hashgram-v1", "all-MiniLM-L6-v2"),
+                        help="E(.) of the cost terms (all-MiniLM-L6-v2 needs the 'embed' extra)")
     from reference.harness.llms import add_llm_arguments
     add_llm_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of text")
@@ -26,7 +28,7 @@ def register(sub) -> None:
     parser.set_defaults(handler=_tta)
 
 
-def run_episode(split: str, difficulty: str, index: int, seed: int, llm):
+def run_episode(split: str, difficulty: str, index: int, seed: int, llm, embedding: str = "hashgram-v1"):
     """Load the task, run TTA* with the given (metered) LLM, return (task record, result)."""
     from reference.harness import household
     from reference.tta import run_tta
@@ -36,7 +38,11 @@ def run_episode(split: str, difficulty: str, index: int, seed: int, llm):
     except household.TaskError as exc:
         raise CommandError(str(exc)) from None
     world, state = household.agent_world(record)
-    return record, run_tta(record["goal_text"], world, state, llm, household.expert_index(), seed)
+    try:
+        index = household.expert_index(embedding)
+    except RuntimeError as exc:  # the optional embedding is not installed
+        raise CommandError(str(exc)) from None
+    return record, run_tta(record["goal_text"], world, state, llm, index, seed)
 
 
 def _tta(args) -> int:
@@ -48,7 +54,7 @@ def _tta(args) -> int:
         llm = build_llm(args, ScriptedHouseholdLLM)
         if args.trace:
             llm = _Tracing(llm, calls)
-        record, result = run_episode(args.split, args.difficulty, args.task, args.seed, llm)
+        record, result = run_episode(args.split, args.difficulty, args.task, args.seed, llm, args.embedding)
     except LLMError as exc:
         raise CommandError(str(exc)) from None
     metered = llm.inner if isinstance(llm, _Tracing) else llm

@@ -82,7 +82,18 @@ def expert_segments(records: list[dict]) -> list[ExpertSegment]:
     return out
 
 
-@lru_cache(maxsize=1)
-def expert_index() -> ExpertIndex:
+EMBEDDINGS = ("hashgram-v1", "all-MiniLM-L6-v2")
+
+
+@lru_cache(maxsize=None)
+def expert_index(embedding: str = "hashgram-v1") -> ExpertIndex:
     """D_expert embedded once per process (TTA* Sec. IV-A: 550 oracle trajectories of the training split)."""
-    return ExpertIndex(expert_segments(load_expert()), HashGramEmbedder())
+    if embedding == "hashgram-v1":
+        embedder = HashGramEmbedder()
+    elif embedding == "all-MiniLM-L6-v2":
+        from llm_stub.minilm import MiniLMEmbedder
+
+        embedder = MiniLMEmbedder()
+    else:
+        raise TaskError(f"unknown embedding {embedding!r}; known: {', '.join(EMBEDDINGS)}")
+    return ExpertIndex(expert_segments(load_expert()), embedder)
