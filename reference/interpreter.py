@@ -230,27 +230,29 @@ class Interpreter:
         else:  # check_plan admits nothing else
             raise PlanError("SyntaxError", f"{kind.__name__} is not supported", node.lineno)
 
+    def loop_pass(self, body: list[ast.stmt], scope: list[dict]) -> bool:
+        """One pass of a loop body; False when the plan broke out of the loop."""
+        try:
+            self.exec_block(body, scope)
+        except _Break:
+            return False
+        except _Continue:
+            pass
+        return True
+
     def exec_for(self, node: ast.For, scope: list[dict]) -> None:
         for item in self.iterate(self.eval(node.iter, scope)):
             self.tick(node)
             self.assign(node.target, item, scope)
-            try:
-                self.exec_block(node.body, scope)
-            except _Break:
+            if not self.loop_pass(node.body, scope):
                 return
-            except _Continue:
-                continue
         self.exec_block(node.orelse, scope)
 
     def exec_while(self, node: ast.While, scope: list[dict]) -> None:
         while self.truth(self.eval(node.test, scope)):
             self.tick(node)
-            try:
-                self.exec_block(node.body, scope)
-            except _Break:
+            if not self.loop_pass(node.body, scope):
                 return
-            except _Continue:
-                continue
         self.exec_block(node.orelse, scope)
 
     def exec_try(self, node: ast.Try, scope: list[dict]) -> None:
