@@ -1,0 +1,76 @@
+// A complete port of TTA* Algorithms 1-3 (the task_tree.* golden suites) in plain JavaScript.
+// Usage: node task_tree_port.mjs SUITE < inputs.jsonl > outputs.jsonl   (one input object per line)
+// It is the worked example of docs/porting.md: no dependencies, checked against fixtures/golden/.
+import { createInterface } from "node:readline";
+
+const node = (subtask) => ({ subtask, children: [] });
+const type = (subtask) => subtask.split("(")[0].trim();
+
+function construct(plans) {                       // Alg. 1
+  const root = node(null);
+  for (const plan of plans) {
+    let current = root;
+    for (const subtask of plan) {
+      let match = current.children.find((c) => c.subtask === subtask);   // FindMatch
+      if (!match) { match = node(subtask); current.children.push(match); }
+      current = match;
+    }
+  }
+  return root;
+}
+
+function withIds(tree, id = "", parent = null, out = []) {   // pre-order, ids on the input tree
+  const copy = { subtask: tree.subtask, children: [], id, parent };
+  out.push(copy);
+  tree.children.forEach((c, i) => copy.children.push(withIds(c, id === "" ? `${i}` : `${id}.${i}`, copy, out)[0]));
+  return [copy, out];
+}
+const plain = (n) => ({ subtask: n.subtask, children: n.children.map(plain) });
+
+function expand({ tree, failure_prone_types, alternatives }) {     // Alg. 2
+  const [root, nodes] = withIds(tree);
+  const targets = nodes.filter((n) => n.subtask !== null && failure_prone_types.includes(type(n.subtask)));
+  for (const target of targets) {
+    const siblings = target.parent.children;
+    let at = siblings.indexOf(target);
+    for (const plan of alternatives[target.id] ?? []) {
+      if (plan.length === 0 || siblings.some((s) => s.subtask === plan[0])) continue;  // skipped duplicate
+      const head = node(plan[0]);                                                     // ConstructBranch
+      plan.slice(1).reduce((tail, s) => { const n = node(s); tail.children.push(n); return n; }, head);
+      head.parent = target.parent;
+      siblings.splice(++at, 0, head);                                                 // InsertSibling
+    }
+  }
+  return { targets: targets.map((t) => t.id), tree: plain(root) };
+}
+
+function execute({ tree, outcomes }) {            // Alg. 3 in loop form, with explored marks
+  const [root] = withIds(tree);
+  const explored = new Set(), visits = [];
+  const fallback = (n) => {
+    for (; n.parent !== null; n = n.parent) {
+      const siblings = n.parent.children;
+      const next = siblings.slice(siblings.indexOf(n) + 1).find((s) => !explored.has(s));
+      if (next) return next;
+    }
+    return null;
+  };
+  if (root.children.length === 0) return { status: "SUCCESS", visits };
+  for (let n = root.children[0]; n !== null;) {
+    explored.add(n); visits.push(n.id);
+    if (!outcomes[n.id]) { n = fallback(n); continue; }
+    if (n.children.length === 0) return { status: "SUCCESS", visits };
+    n = n.children[0];
+  }
+  return { status: "FAILURE", visits };
+}
+
+const run = {
+  "task_tree.construct": ({ plans }) => ({ tree: construct(plans) }),
+  "task_tree.expand": expand,
+  "task_tree.execute": execute,
+}[process.argv[2]];
+if (!run) { console.error(`unknown suite ${process.argv[2]}`); process.exit(2); }
+for await (const line of createInterface({ input: process.stdin })) {
+  if (line.trim()) console.log(JSON.stringify(run(JSON.parse(line))));
+}
