@@ -21,7 +21,6 @@ tried. See docs/spec-notes.md, "A* inside a subtask".
 from __future__ import annotations
 
 import heapq
-from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -48,7 +47,38 @@ class SubtaskWorld(Protocol):
     def subtask_done(self, state: Any, subtask: str) -> bool: ...
 
 
-Scorer = Callable[[Relevant, str, Sequence[str], str, str, Sequence[int]], Score]
+@dataclass(frozen=True)
+class Candidate:
+    """What an evaluation may look at to score one proposed action."""
+
+    relevant: Relevant  # D_rel of this subtask search
+    subtask: str
+    history: tuple[str, ...]  # the parent's path
+    observation: str  # the parent's observation (where the action would be taken)
+    action: str
+    votes: int  # how many of the k samples proposed this action
+    samples: int  # k
+    future_lengths: tuple[int, ...] | None  # Eq. 7's sampled futures, when the evaluation asked for them
+
+
+class Evaluation(Protocol):
+    """Orders the open list: lower f first. ``needs_futures`` asks the search for Eq. 7's samples."""
+
+    needs_futures: bool
+
+    def score(self, candidate: Candidate) -> Score: ...
+
+
+class TTAEvaluation:
+    """TTA* Eq. 1: f = g + h against D_expert (the full method)."""
+
+    needs_futures = True
+
+    def __init__(self, index: ExpertIndex) -> None:
+        self.index = index
+
+    def score(self, c: Candidate) -> Score:
+        return self.index.score(c.relevant, c.subtask, c.history, c.observation, c.action, c.future_lengths)
 
 
 @dataclass(frozen=True)
@@ -94,9 +124,14 @@ class SearchResult:
 
 
 def astar_search(world: SubtaskWorld, llm: LLM, index: ExpertIndex, goal: str, subtask: str, state: Any,
-                 seed: int = 0, config: SearchConfig = SearchConfig(), scorer: Scorer | None = None) -> SearchResult:
-    """Search for actions that complete ``subtask`` from ``state`` (TTA* Sec. III-B)."""
-    score = scorer or index.score
+                 seed: int = 0, config: SearchConfig = SearchConfig(),
+                 evaluation: Evaluation | None = None) -> SearchResult:
+    """Search for actions that complete ``subtask`` from ``state`` (TTA* Sec. III-B).
+
+    ``evaluation`` orders the open list; the default is TTA*'s f = g + h (the ablations of
+    Table II are other evaluations, in `reference.baselines`).
+    """
+    evaluation = evaluation or TTAEvaluation(index)
     result = SearchResult(False, [], state)
     if world.subtask_done(state, subtask):  # an already-satisfied subtask costs nothing
         result.success, result.reason = True, "already done"
@@ -110,27 +145,32 @@ def astar_search(world: SubtaskWorld, llm: LLM, index: ExpertIndex, goal: str, s
         history, observation = node.path(), world.observation_text(node.state)
         request = LLMRequest(prompts.propose_actions_prompt(goal, subtask, observation, history),
                              "propose_actions", config.candidates, config.temperature, seed)
-        candidates: list[str] = []
+        votes: dict[str, int] = {}  # identical samples are one candidate, in order of first appearance
         for text in llm.complete(request).texts:
             action, rejected = parse_action(text)
             result.rejected_lines += len(rejected) or int(action is None)  # an empty answer is one bad line
-            if action is not None and action not in candidates:
-                candidates.append(action)  # identical samples are one candidate
+            if action is not None:
+                votes[action] = votes.get(action, 0) + 1
         entry = {"history": history, "candidates": []}
-        for action in candidates:
-            futures = llm.complete(LLMRequest(prompts.future_prompt(goal, subtask, observation, history, action),
-                                              "future", config.future_samples, config.temperature, seed))
-            lengths = []
-            for text in futures.texts:
-                length, rejected = parse_future(text)
-                result.rejected_lines += len(rejected)
-                if length is not None:
-                    lengths.append(length)
-            child_score = score(relevant, subtask, history, observation, action, lengths)
+        for action, count in votes.items():
+            lengths = None
+            if evaluation.needs_futures:
+                futures = llm.complete(LLMRequest(prompts.future_prompt(goal, subtask, observation, history, action),
+                                                  "future", config.future_samples, config.temperature, seed))
+                lengths = []
+                for text in futures.texts:
+                    length, rejected = parse_future(text)
+                    result.rejected_lines += len(rejected)
+                    if length is not None:
+                        lengths.append(length)
+                lengths = tuple(lengths)
+            child_score = evaluation.score(Candidate(relevant, subtask, tuple(history), observation, action, count,
+                                                     config.candidates, lengths))
             child = SearchNode(action, node, node.depth + 1, child_score)
             heapq.heappush(open_list, (child_score.f, counter, child))  # ties: first proposed first
             counter += 1
-            entry["candidates"].append({"action": action, "future_lengths": lengths, **child_score.as_dict()})
+            entry["candidates"].append({"action": action, "future_lengths": None if lengths is None else list(lengths),
+                                        **child_score.as_dict()})
         result.expansions.append(entry)
 
     expand(SearchNode(None, None, 0, state=state))

@@ -112,16 +112,16 @@ def f(past: float, future: float) -> float:
 
 @dataclass(frozen=True)
 class Score:
-    """Every term of one node's evaluation, for traces and vectors."""
+    """Every term of one node's evaluation, for traces and vectors (None: not computed by this evaluation)."""
 
-    c_path: float
-    c_state: float
-    c_action: float
-    c_key: float
-    g: float
-    h: float
+    c_path: float | None
+    c_state: float | None
+    c_action: float | None
+    c_key: float | None
+    g: float | None
+    h: float | None
     f: float
 
-    def as_dict(self) -> dict[str, float]:
+    def as_dict(self) -> dict[str, float | None]:
         return {"c_path": self.c_path, "c_state": self.c_state, "c_action": self.c_action,
                 "c_key": self.c_key, "g": self.g, "h": self.h, "f": self.f}

@@ -144,9 +144,8 @@ class ExpertIndex:
                 return classes[name], name
         return [], "none"
 
-    def score(self, rel: Relevant, subtask: str, history: Sequence[str], observation: str,
-              action: str, future_lengths: Sequence[int]) -> costs.Score:
-        """f = g + h (Eq. 1) for the node that takes ``action`` after ``history`` in ``observation``.
+    def past_cost(self, rel: Relevant, history: Sequence[str], observation: str, action: str) -> tuple[float, float, float]:
+        """(C_path, C_state, g) of Eq. 2-5 for the node that takes ``action`` after ``history`` in ``observation``.
 
         ``history`` is the subtask's actions so far (the parent's path), so
         H_n = history + [action]; ``observation`` is the parent's state, where the
@@ -157,8 +156,17 @@ class ExpertIndex:
         path_sims = [self.history_vectors[i].sim(h_vec, h_len) for i in rel.indices]
         path = costs.c_path(path_sims, rel.weights)
         state = costs.c_state([s.sim(obs_vec, obs_len) for s in self.state_set(rel, len(history), action)])
-        past = costs.g(path, state, self.alpha)
+        return path, state, costs.g(path, state, self.alpha)
+
+    def future_cost(self, subtask: str, action: str, future_lengths: Sequence[int]) -> tuple[float, float, float]:
+        """(C_action, C_key, h) of Eq. 6-9."""
         act = costs.c_action(future_lengths)
         key = costs.c_key(action_key(action), self.d_prog(subtask, action)[0])
-        future = costs.h(act, key, self.alpha)
+        return act, key, costs.h(act, key, self.alpha)
+
+    def score(self, rel: Relevant, subtask: str, history: Sequence[str], observation: str,
+              action: str, future_lengths: Sequence[int]) -> costs.Score:
+        """f = g + h (Eq. 1): every term of TTA*'s evaluation."""
+        path, state, past = self.past_cost(rel, history, observation, action)
+        act, key, future = self.future_cost(subtask, action, future_lengths)
         return costs.Score(path, state, act, key, past, future, costs.f(past, future))

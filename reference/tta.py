@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 from reference import metrics, prompts
-from reference.astar import SearchConfig, astar_search
+from reference.astar import Evaluation, SearchConfig, astar_search
 from reference.expert import ExpertIndex
 from reference.llm import LLM, LLMRequest
 from reference.parsing import parse_alternatives, parse_plan
@@ -124,8 +124,12 @@ def alternatives_proposer(llm: LLM, goal: str, config: TTAConfig, seed: int,
 
 
 def run_tta(goal: str, world: HouseholdWorld, state: Any, llm: LLM, index: ExpertIndex, seed: int = 0,
-            config: TTAConfig = TTAConfig()) -> TTAResult:
-    """One TTA* episode from ``state``; returns the metrics and the whole trace."""
+            config: TTAConfig = TTAConfig(), evaluation: Evaluation | None = None) -> TTAResult:
+    """One TTA* episode from ``state``; returns the metrics and the whole trace.
+
+    ``evaluation`` orders each subtask's open list (default: TTA*'s f = g + h; Table II's
+    ablations pass their own, see `reference.baselines`).
+    """
     plans, rejected = propose_plans(llm, goal, world.observation_text(state), config, seed)
     root = construct(plans)  # Alg. 1
     is_failure_prone = failure_prone_types(config.failure_prone)
@@ -140,7 +144,7 @@ def run_tta(goal: str, world: HouseholdWorld, state: Any, llm: LLM, index: Exper
 
     def run_subtask(node: Node) -> bool:  # Alg. 3 l.4 AStarExecute(node)
         try:
-            result = astar_search(world, llm, index, goal, node.subtask, current[0], seed, config.search)
+            result = astar_search(world, llm, index, goal, node.subtask, current[0], seed, config.search, evaluation)
         except ValueError as exc:  # the world cannot read this subtask: the node fails
             runs.append(SubtaskRun(ids[id(node)], node.subtask, False, [], 0, 0, f"invalid subtask: {exc}"))
             return False

@@ -1,0 +1,1 @@
+"""Baselines and ablations of TTA* Table I and Table II, one readable module each."""
