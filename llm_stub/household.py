@@ -29,6 +29,7 @@ P_WRONG_ID = 0.04  # a proposed action names the right class with a wrong instan
 P_UNPARSEABLE = 0.04  # a proposal is prose instead of a script line
 P_FUTURE_OFF = 0.30  # a future sequence is one action too long or too short
 P_FUTURE_WILD = 0.05  # a future sequence has an arbitrary length (0-9)
+STEPS_PER_GOAL = 4  # its rough estimate of the actions one more goal clause takes
 EXPLORATION = 0.25  # at temperature T a proposal departs from the best action with probability EXPLORATION * T
 
 STYLE_WORDS = {"shortest": "direct", "careful": "thorough", "first looks": "search-first"}
@@ -47,12 +48,12 @@ class ScriptedHouseholdLLM:
         texts = []
         for i in range(request.n):
             rng = seeded_rng("household-llm", key, i)
-            texts.append(answer(text, rng, request.temperature) if answer else "I cannot help with that.")
+            texts.append(answer(text, rng, request.temperature, request.seed) if answer else "I cannot help with that.")
         return LLMResponse(tuple(texts))
 
     # ------------------------------------------------------------------ plans
 
-    def _plan(self, text: str, rng: random.Random, temperature: float) -> str:
+    def _plan(self, text: str, rng: random.Random, temperature: float, seed: int) -> str:
         info = sections(text)
         style = next((s for word, s in STYLE_WORDS.items() if word in info.get("Style", "")), "direct")
         obs = observation(block(text, "Observation"))
@@ -84,7 +85,7 @@ class ScriptedHouseholdLLM:
             lines.insert(rng.randrange(len(lines) + 1), "Then check that everything is in order.")
         return "\n".join(lines)
 
-    def _alternatives(self, text: str, rng: random.Random, temperature: float) -> str:
+    def _alternatives(self, text: str, rng: random.Random, temperature: float, seed: int) -> str:
         info = sections(text)
         kind, args = subtask_parts(info.get("Subtask", ""))
         rest = [l for l in block(text, "Rest of the plan").splitlines() if l.strip() and not l.startswith("(")]
@@ -106,10 +107,32 @@ class ScriptedHouseholdLLM:
 
     # ------------------------------------------------------------------ actions
 
-    def _propose(self, text: str, rng: random.Random, temperature: float) -> str:
+    def _current(self, info: dict, obs, hist, seed: int) -> tuple[str, list[str], int]:
+        """The subtask it works on: the prompt's, or for a whole goal (global search) the next clause.
+
+        Reading a whole goal it makes the same decomposition errors as when it writes a plan, at the
+        same rates; they are drawn once per goal and seed, so it misreads a goal the same way at every
+        step of one episode, as a plan carries its errors to the end.
+        """
+        subtask = info.get("Subtask", "")
+        if "(" in subtask:
+            kind, args = subtask_parts(subtask)
+            return kind, args, 0
+        rng = seeded_rng("household-llm-goal", subtask, seed)
+        clauses = []
+        for clause in parse_goal(subtask):
+            if clause["relation"] is None or rng.random() < P_FORGET_GOAL:
+                continue
+            if clause["relation"] != "STATE" and rng.random() < P_WRONG_OBJECT:
+                clause = {**clause, "object": _sibling_class(clause["object"], rng)}
+            clauses.append(clause)
+        step = skills.goal_step(clauses, obs, hist)
+        return step if step else ("", [], 0)
+
+    def _propose(self, text: str, rng: random.Random, temperature: float, seed: int) -> str:
         info = sections(text)
-        kind, args = subtask_parts(info.get("Subtask", ""))
         obs, hist = observation(block(text, "Observation")), history(text)
+        kind, args, _ = self._current(info, obs, hist, seed)
         ranked = skills.next_actions(kind, args, obs, hist)
         if not ranked or rng.random() < P_UNPARSEABLE:
             return f"I would look around the {obs.room[0] if obs.room else 'house'} first."
@@ -125,11 +148,11 @@ class ScriptedHouseholdLLM:
             choice = _wrong_id(choice, rng)
         return choice
 
-    def _future(self, text: str, rng: random.Random, temperature: float) -> str:
+    def _future(self, text: str, rng: random.Random, temperature: float, seed: int) -> str:
         info = sections(text)
-        kind, args = subtask_parts(info.get("Subtask", ""))
         obs = observation(block(text, "Observation"))
-        steps = skills.remaining_steps(kind, args, obs, info.get("Next action", ""))
+        kind, args, later = self._current(info, obs, history(text), seed)
+        steps = skills.remaining_steps(kind, args, obs, info.get("Next action", "")) + STEPS_PER_GOAL * later
         roll = rng.random()
         if roll < P_FUTURE_WILD:
             steps = rng.randint(0, 9)

@@ -93,6 +93,32 @@ def next_actions(kind: str, args: list[str], obs: Observation, history: list[str
     return []
 
 
+def goal_step(clauses: list[dict], obs: Observation, history: list[str]) -> tuple[str, list[str], int] | None:
+    """For a whole goal (no subtask): the subtask it is working on now, as (kind, args, clauses left after it).
+
+    A clause counts as done once the history shows the put or the switch that achieves it.
+    """
+    pending = []
+    for clause in clauses:
+        if clause["relation"] is None:
+            continue
+        target = clause["target"]
+        if clause["relation"] == "STATE":
+            done = any(h.startswith("[SwitchOn]") and f"<{target}>" in h for h in history)
+            step = ("SwitchOn", [target])
+        else:
+            obj = clause["object"]
+            done = any(h.startswith(("[PutIn]", "[PutBack]")) and f"<{obj}>" in h and f"<{target}>" in h
+                       for h in history)
+            step = ("Place", [obj, target]) if obs.holds(obj) else ("Acquire", [obj])
+        if not done:
+            pending.append(step)
+    if not pending:
+        return None
+    kind, args = pending[0]
+    return kind, args, len(pending) - 1
+
+
 def remaining_steps(kind: str, args: list[str], obs: Observation, action: str) -> int:
     """How many actions the model thinks are still needed after ``action`` (an optimistic count)."""
     verb = action.split("]")[0].lstrip("[")

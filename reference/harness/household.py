@@ -97,3 +97,15 @@ def expert_index(embedding: str = "hashgram-v1") -> ExpertIndex:
     else:
         raise TaskError(f"unknown embedding {embedding!r}; known: {', '.join(EMBEDDINGS)}")
     return ExpertIndex(expert_segments(load_expert()), embedder)
+
+
+def whole_trajectories(records: list[dict]) -> list[ExpertSegment]:
+    """D_expert unsegmented, for the global search: each trajectory one segment whose goal is the task's goal text."""
+    return [ExpertSegment(r["goal_text"], r["goal_text"], tuple(s["action"] for s in r["steps"]),
+                          tuple([r["initial_observation"]] + [s["observation"] for s in r["steps"]]))
+            for r in records]
+
+
+@lru_cache(maxsize=1)
+def global_expert_index() -> ExpertIndex:
+    return ExpertIndex(whole_trajectories(load_expert()), HashGramEmbedder())
