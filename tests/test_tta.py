@@ -108,3 +108,21 @@ def test_the_optional_embedding_is_a_clean_error_when_missing():
     proc = subprocess.run([sys.executable, "-m", "reference", "tta", "--embedding", "all-MiniLM-L6-v2"],
                           capture_output=True, text=True)
     assert proc.returncode == 2 and "needs the 'embed' extra" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_an_openai_compatible_server_can_drive_an_episode_and_be_recorded(tmp_path, capsys):
+    from test_openai_compat import FakeServer
+
+    server = FakeServer()
+    try:
+        record = tmp_path / "rec.jsonl"
+        assert main(["tta", "--task", "0", "--llm", f"openai:{server.url}", "--model", "test-model",
+                     "--record", str(record), "--json"]) == 0
+        summary = json.loads(capsys.readouterr().out)
+        assert summary["llm_calls"] == len(server.requests) == len(record.read_text(encoding="utf-8").splitlines())
+        assert summary["success"] is False  # the fake server's answers are not plans
+        assert all(r["model"] == "test-model" for r in server.requests)
+    finally:
+        server.close()
+    assert main(["tta", "--task", "0", "--llm", f"replay:{record}", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["llm_calls"] == summary["llm_calls"]
