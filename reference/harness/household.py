@@ -3,7 +3,7 @@
 `AgentWorld` adapts `worlds.household.HouseholdWorld` to `reference.tta.HouseholdWorld`:
 the agent's observation text is the world's partial observation plus the apartment's room
 list (``rooms: kitchen (2); ...``): a VirtualHome agent knows the rooms and their ids, never
-their contents (docs/spec-notes.md, "H1").
+their contents (docs/spec-notes.md, "G3").
 """
 
 from __future__ import annotations

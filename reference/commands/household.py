@@ -1,0 +1,244 @@
+"""`lhref household exec|stats|show|fixtures` and `lhref bench world` (docs/household.md, "CLI").
+
+The outer ring around worlds/household: it reads files, turns the world's typed errors into
+`CommandError` (one line on stderr, exit status 2) and prints JSON.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from reference.commands import CommandError
+from worlds.household import GraphError, ScriptError, State
+from worlds.household.execute import run_lines
+from worlds.household.fixtures import check_all, default_root, known_split, load_expert, load_tasks, split_names, write_all
+from worlds.household.generate import build_scene
+from worlds.household.oracle import OracleError, solve
+from worlds.household.script import parse_line, script_lines
+from worlds.household.tasks import task_world
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("household", help="the symbolic household world (VirtualHome-compatible)",
+                                   description="Execute VirtualHome scripts, inspect the task splits and the oracle.")
+    sub = parser.add_subparsers(dest="household_command", metavar="SUBCOMMAND", required=True)
+
+    run = sub.add_parser("exec", help="execute a script on a scene graph and print the steps and final graph",
+                         description="Execute VirtualHome script lines on a scene-graph JSON; stops at the first "
+                                     "failing line unless --keep-going.")
+    run.add_argument("--graph", help="scene-graph JSON file ({nodes, edges})")
+    run.add_argument("--script", help="script file, one '[Action] <name> (id)' per line")
+    run.add_argument("--jobs", help="JSON Lines file of {\"graph\": path, \"script\": path}; one result per line")
+    run.add_argument("--char-id", type=int, default=None, help="acting character node id (default: class 'character')")
+    run.add_argument("--keep-going", action="store_true", help="continue after a failing line (it changes nothing)")
+    run.set_defaults(handler=cmd_exec)
+
+    stats = sub.add_parser("stats", help="split sizes, D_expert size and oracle success over every task",
+                           description="Count the stored tasks per split and run the oracle over all of them.")
+    stats.add_argument("--json", action="store_true", help="print one JSON object")
+    stats.add_argument("--fixtures", default=None, help="fixtures directory (default: the repository's)")
+    stats.set_defaults(handler=cmd_stats)
+
+    show = sub.add_parser("show", help="print one task: goal, predicates, scene summary, oracle plan",
+                          description="Show a stored task and the oracle's plan for it.")
+    show.add_argument("--split", required=True, help="base, novel_scene, novel_object, novel_task, "
+                                                     "novel_composition, scaling or training")
+    show.add_argument("--difficulty", required=True, help="simple or hard (scaling: goals_1 .. goals_6)")
+    show.add_argument("--task", type=int, required=True, help="task index within the split")
+    show.add_argument("--json", action="store_true", help="print one JSON object")
+    show.add_argument("--fixtures", default=None, help="fixtures directory (default: the repository's)")
+    show.set_defaults(handler=cmd_show)
+
+    regen = sub.add_parser("fixtures", help="regenerate fixtures/tasks and fixtures/expert (or --check them)",
+                           description="Write the task splits and D_expert deterministically; --check only compares.")
+    regen.add_argument("--check", action="store_true", help="exit 1 if any stored file differs from a regeneration")
+    regen.add_argument("--fixtures", default=None, help="fixtures directory (default: the repository's)")
+    regen.set_defaults(handler=cmd_fixtures)
+
+
+def register_bench(bench_subparsers) -> None:
+    bench = bench_subparsers.add_parser(
+        "world", help="replay the virtualhome-eval programs through our world and evolving_graph",
+        description="Time our world against VirtualHome's evolving_graph on the virtualhome-eval program set "
+                    "(needs the interop extra: virtualhome-eval and networkx).")
+    bench.add_argument("--json", action="store_true", help="print {programs, ours_seconds, evolving_graph_seconds}")
+    bench.add_argument("--limit", type=int, default=None, help="only the first N programs")
+    bench.add_argument("--repeat", type=int, default=1, help="time each side N times and keep the best")
+    bench.set_defaults(handler=cmd_bench_world)
+
+
+# --- exec -------------------------------------------------------------------------------------
+
+def _read_json(path: str, what: str):
+    try:
+        with open(path, encoding="utf-8") as handle:
+            return json.load(handle)
+    except json.JSONDecodeError as exc:
+        raise CommandError(f"{path}: {what} is not JSON: {exc.msg} at line {exc.lineno}") from exc
+
+
+def _execute(graph_path: str, script_path: str, char_id, keep_going: bool) -> dict:
+    document = _read_json(graph_path, "graph")
+    try:
+        state = State.from_dict(document, char_id)
+    except GraphError as exc:
+        raise CommandError(f"{graph_path}: {exc}") from exc
+    with open(script_path, encoding="utf-8") as handle:
+        text = handle.read()
+    lines = []
+    for number, raw in script_lines(text):
+        try:
+            line = parse_line(raw, number)
+        except ScriptError as exc:
+            raise CommandError(f"{script_path}: {exc}") from exc
+        for name, node_id in line.args:
+            if not state.has_node(node_id):
+                raise CommandError(f"{script_path}: line {number}: no node <{name}> ({node_id}) in {graph_path}")
+        lines.append(line)
+    steps, final = run_lines(state, lines, keep_going)
+    return {"steps": [{"line": s.line, "ok": s.ok, "reason": s.reason} for s in steps], "graph": final.to_dict()}
+
+
+def cmd_exec(args) -> int:
+    if args.jobs:
+        if args.graph or args.script:
+            raise CommandError("give either --jobs or --graph and --script")
+        jobs = []
+        with open(args.jobs, encoding="utf-8") as handle:
+            for number, line in enumerate(handle, start=1):
+                if not line.strip():
+                    continue
+                try:
+                    job = json.loads(line)
+                    jobs.append((job["graph"], job["script"]))
+                except (json.JSONDecodeError, KeyError, TypeError) as exc:
+                    raise CommandError(f"{args.jobs}: line {number}: expected {{\"graph\": path, \"script\": path}}") from exc
+        for graph_path, script_path in jobs:
+            print(json.dumps(_execute(graph_path, script_path, args.char_id, args.keep_going), separators=(",", ":")))
+        return 0
+    if not (args.graph and args.script):
+        raise CommandError("exec needs --graph and --script (or --jobs)")
+    print(json.dumps(_execute(args.graph, args.script, args.char_id, args.keep_going), separators=(",", ":")))
+    return 0
+
+
+# --- stats / show / fixtures ------------------------------------------------------------------
+
+def _load(split: str, difficulty: str, root):
+    try:
+        return load_tasks(split, difficulty, root)
+    except FileNotFoundError as exc:
+        raise CommandError(f"no task file for {split}/{difficulty} ({exc.filename}); run `lhref household fixtures`") from exc
+
+
+def cmd_stats(args) -> int:
+    root = Path(args.fixtures) if args.fixtures else default_root()
+    sizes, success = {}, {}
+    for split, difficulty in split_names():
+        tasks = _load(split, difficulty, root)
+        key = f"{split}/{difficulty}"
+        sizes[key] = len(tasks)
+        solved = 0
+        for task in tasks:
+            world = task_world(task)
+            try:
+                solve(world.initial, list(world.goal))
+                solved += 1
+            except OracleError:
+                pass
+        success[key] = solved / len(tasks) if tasks else 0.0
+        print(f"{key}: {len(tasks)} tasks, oracle {solved}/{len(tasks)}", file=sys.stderr)
+    expert = len(load_expert(root))
+    result = {"splits": sizes, "expert_trajectories": expert, "oracle_success": success}
+    if args.json:
+        print(json.dumps(result, sort_keys=False))
+    else:
+        for key in sizes:
+            print(f"{key:28s} {sizes[key]:5d} tasks  oracle success {success[key]:.4f}")
+        print(f"D_expert: {expert} trajectories")
+    return 0
+
+
+def _scene_summary(task: dict) -> list[str]:
+    document = build_scene(task)
+    names = {n["id"]: n["class_name"] for n in document["nodes"]}
+    lines = [f"apartment {task['apartment']}, character starts in the {task['start_room']}"]
+    for class_name, relation, dest in task["objects"]:
+        lines.append(f"  {class_name} {relation.lower()} {names[dest]} ({dest})")
+    if task["open"]:
+        lines.append("  open: " + ", ".join(f"{names[i]} ({i})" for i in task["open"]))
+    return lines
+
+
+def cmd_show(args) -> int:
+    if not known_split(args.split, args.difficulty):
+        raise CommandError(f"unknown split/difficulty {args.split}/{args.difficulty}; "
+                           f"known: {', '.join(f'{s}/{d}' for s, d in split_names())}")
+    tasks = _load(args.split, args.difficulty, Path(args.fixtures) if args.fixtures else default_root())
+    if not 0 <= args.task < len(tasks):
+        raise CommandError(f"--task must be in 0..{len(tasks) - 1} for {args.split}/{args.difficulty}")
+    task = tasks[args.task]
+    world = task_world(task)
+    try:
+        trajectory = solve(world.initial, list(world.goal))
+    except OracleError as exc:
+        raise CommandError(f"the oracle failed on {task['id']}: {exc}") from exc
+    if args.json:
+        print(json.dumps({"task": task, "goal_predicates": [str(p) for p in world.goal],
+                          "plan": trajectory.actions,
+                          "segments": [{"subtask": s, "start": a, "end": b} for s, a, b in trajectory.segments]}))
+        return 0
+    print(f"task {task['id']}: {task['goal_text']}")
+    print("goal: " + "; ".join(str(p) for p in world.goal))
+    print("scene:")
+    print("\n".join(_scene_summary(task)))
+    print("oracle plan:")
+    for subtask, start, end in trajectory.segments:
+        print(f"  {subtask}")
+        for action in trajectory.actions[start:end]:
+            print(f"    {action}")
+    return 0
+
+
+def cmd_fixtures(args) -> int:
+    root = Path(args.fixtures) if args.fixtures else default_root()
+    if args.check:
+        differing = check_all(root)
+        for rel in differing:
+            print(f"differs: {rel}", file=sys.stderr)
+        return 1 if differing else 0
+    for path in write_all(root):
+        print(path)
+    return 0
+
+
+# --- bench world ------------------------------------------------------------------------------
+
+def cmd_bench_world(args) -> int:
+    try:
+        from worlds.household import interop
+        programs = interop.load_programs(args.limit)
+    except ImportError as exc:
+        raise CommandError("bench world needs the interop extra: pip install --no-deps virtualhome-eval==0.1.1 networkx") from exc
+    if not programs:
+        raise CommandError("no programs found in virtualhome-eval")
+    best = None
+    for _ in range(max(1, args.repeat)):
+        result = interop.time_both(programs)
+        if best is None:
+            best = result
+        else:
+            best["ours_seconds"] = min(best["ours_seconds"], result["ours_seconds"])
+            best["evolving_graph_seconds"] = min(best["evolving_graph_seconds"], result["evolving_graph_seconds"])
+    if args.json:
+        print(json.dumps({"programs": best["programs"], "ours_seconds": best["ours_seconds"],
+                          "evolving_graph_seconds": best["evolving_graph_seconds"]}))
+    else:
+        ratio = best["evolving_graph_seconds"] / best["ours_seconds"] if best["ours_seconds"] else float("inf")
+        print(f"programs: {best['programs']}")
+        print(f"ours: {best['ours_seconds']:.3f} s   evolving_graph: {best['evolving_graph_seconds']:.3f} s   "
+              f"ratio: {ratio:.1f}x   same verdicts: {best['same_verdicts']}/{best['programs']}")
+    return 0
+

@@ -1,0 +1,283 @@
+"""Immutable snapshots of the scene: a shared `graph.Graph` plus a small overlay.
+
+A `State` is the loaded base plus what actions changed (edge lists of the touched
+(node, relation) keys, node states, and VirtualHome's grab memory). Search branches on states
+freely: deriving a state copies only the overlay, never the base.
+
+Saving (`State.to_dict`) reproduces the input document unchanged when nothing changed: surviving
+edges keep their original order and new edges follow in the order they were added.
+"""
+
+from __future__ import annotations
+
+from .errors import GraphError
+from .graph import EMPTY, RELATION_SPELLING, Graph, Node
+
+__all__ = ["State", "Edit", "Graph", "Node"]
+
+
+class State:
+    """An immutable snapshot of the scene: base `Graph` + overlay. Never mutate one; derive with `edit()`.
+
+    `char` is the acting character's node id. Equality and hashing are by content of the overlay
+    relative to the same base, so identical histories compare equal.
+    """
+
+    __slots__ = ("graph", "char", "_out", "_in_add", "_in_del", "_states", "_grabbed", "_key")
+
+    def __init__(self, graph: Graph, char: int, out=None, in_add=None, in_del=None, states=None, grabbed=None):
+        self.graph = graph
+        self.char = char
+        self._out = out if out is not None else {}          # (from, rel) -> tuple of targets (touched keys only)
+        self._in_add = in_add if in_add is not None else {}  # (to, rel) -> frozenset of sources added
+        self._in_del = in_del if in_del is not None else {}  # (to, rel) -> frozenset of base sources removed
+        self._states = states if states is not None else {}  # node id -> tuple of states (touched nodes only)
+        self._grabbed = grabbed if grabbed is not None else {}  # obj id -> (dest id, relation): VirtualHome executor_data
+        self._key = None
+
+    # --- construction -------------------------------------------------------------------------
+    @classmethod
+    def from_dict(cls, document: dict, char_id: int | None = None) -> "State":
+        """Load a VirtualHome scene-graph document; the character is `char_id` or the node of class `character`."""
+        graph = Graph(document)
+        if char_id is None:
+            candidates = sorted(graph.by_class.get("character", ()))
+            if not candidates:
+                raise GraphError("nodes", "no node of class 'character' (pass char_id)")
+            char_id = candidates[0]
+        elif char_id not in graph.nodes:
+            raise GraphError("char_id", f"no node with id {char_id}")
+        return cls(graph, char_id)
+
+    # --- queries ------------------------------------------------------------------------------
+    def node(self, node_id: int) -> Node:
+        return self.graph.nodes[node_id]
+
+    def has_node(self, node_id) -> bool:
+        return node_id in self.graph.nodes
+
+    def targets(self, node_id: int, relation: str) -> tuple:
+        """Nodes `t` with an edge (node_id, relation, t), in edge order."""
+        key = (node_id, relation)
+        found = self._out.get(key)
+        if found is not None:
+            return found
+        return tuple(self.graph.out[relation].get(node_id, EMPTY))
+
+    def sources(self, node_id: int, relation: str) -> tuple:
+        """Nodes `f` with an edge (f, relation, node_id)."""
+        key = (node_id, relation)
+        base = self.graph.base_sources(node_id, relation)
+        removed = self._in_del.get(key)
+        added = self._in_add.get(key)
+        if not removed and not added:
+            return tuple(base)
+        kept = [f for f in base if not removed or f not in removed]
+        if added:
+            kept.extend(sorted(added - set(kept)))
+        return tuple(kept)
+
+    def has_edge(self, f: int, relation: str, t: int) -> bool:
+        return t in self.targets(f, relation)
+
+    def states_of(self, node_id: int) -> tuple:
+        found = self._states.get(node_id)
+        return found if found is not None else self.graph.initial_states[node_id]
+
+    def has_state(self, node_id: int, state: str) -> bool:
+        return state in self.states_of(node_id)
+
+    def grab_origin(self, node_id: int):
+        """VirtualHome's memory of where a grabbed object came from: (node id, relation) or None."""
+        return self._grabbed.get(node_id)
+
+    def nodes_of_class(self, class_name: str) -> tuple:
+        return tuple(self.graph.by_class.get(class_name, EMPTY))
+
+    def held(self) -> tuple:
+        """Objects in the character's hands: right hand first."""
+        return self.targets(self.char, "HOLDS_RH") + self.targets(self.char, "HOLDS_LH")
+
+    def room_of(self, node_id: int):
+        """The room a node is in (VirtualHome `_get_room_node`): itself if a room, else the room its
+        INSIDE edges lead to. With several INSIDE targets a direct room wins; otherwise the chain is
+        followed through the lowest-id container. Returns None when no room is reachable."""
+        nodes = self.graph.nodes
+        if nodes[node_id].is_room:
+            return node_id
+        seen = {node_id}
+        current = node_id
+        while True:
+            inside = self.targets(current, "INSIDE")
+            if not inside:
+                return None
+            rooms = [n for n in inside if nodes[n].is_room]
+            if rooms:
+                return min(rooms)
+            current = min(inside)
+            if current in seen:
+                return None
+            seen.add(current)
+
+    def is_close(self, node_id: int) -> bool:
+        """VirtualHome `_is_character_close_to`: CLOSE(char, x), or CLOSE(char, y) with CLOSE(y, x)
+        or ON(x, y)."""
+        close = self.targets(self.char, "CLOSE")
+        if node_id in close:
+            return True
+        on = self.targets(node_id, "ON")
+        for other in close:
+            if node_id in self.targets(other, "CLOSE") or other in on:
+                return True
+        return False
+
+    def is_facing(self, node_id: int) -> bool:
+        """VirtualHome `_is_character_face_to`: FACING(char, x), or FACING(char, y) and FACING(y, x)."""
+        facing = self.targets(self.char, "FACING")
+        return node_id in facing or any(node_id in self.targets(y, "FACING") for y in facing)
+
+    def inside_closed(self, node_id: int) -> bool:
+        """VirtualHome `_is_inside`: directly INSIDE a CLOSED node that is not a room."""
+        nodes = self.graph.nodes
+        return any(not nodes[c].is_room and self.has_state(c, "CLOSED") for c in self.targets(node_id, "INSIDE"))
+
+    # --- derivation ---------------------------------------------------------------------------
+    def edit(self) -> "Edit":
+        return Edit(self)
+
+    # --- identity -----------------------------------------------------------------------------
+    def _identity(self):
+        if self._key is None:
+            self._key = (
+                self.char,
+                tuple(sorted((k, v) for k, v in self._out.items() if tuple(self.graph.base_targets(*k)) != v)),
+                tuple(sorted((k, v) for k, v in self._states.items() if self.graph.initial_states[k] != v)),
+                tuple(sorted(self._grabbed.items())),
+            )
+        return self._key
+
+    def __eq__(self, other) -> bool:
+        if not isinstance(other, State):
+            return NotImplemented
+        return self.graph is other.graph and self._identity() == other._identity()
+
+    def __hash__(self) -> int:
+        return hash((id(self.graph), self._identity()))
+
+    # --- saving -------------------------------------------------------------------------------
+    def to_dict(self) -> dict:
+        """The VirtualHome scene-graph document of this state (input fields kept, order kept)."""
+        nodes = []
+        for raw in self.graph.document["nodes"]:
+            states = self._states.get(raw["id"])
+            if states is None:
+                nodes.append(dict(raw))
+            else:
+                nodes.append(dict(raw, states=list(states)))
+        edges = []
+        touched = self._out
+        for edge in self.graph.document["edges"]:
+            key = (edge["from_id"], RELATION_SPELLING.get(edge["relation_type"]) or edge["relation_type"].upper())
+            current = touched.get(key)
+            if current is None or edge["to_id"] in current:
+                edges.append(dict(edge))
+        emitted = set()
+        for (f, r), current in touched.items():
+            base = self.graph.base_targets(f, r)
+            for t in current:
+                if t not in base and (f, r, t) not in emitted:
+                    emitted.add((f, r, t))
+                    edges.append({"from_id": f, "relation_type": r, "to_id": t})
+        return {"nodes": nodes, "edges": edges}
+
+    def edge_set(self) -> frozenset:
+        """All current edges as (from, relation, to) triples (for tests and comparisons)."""
+        keys = {(f, r) for r, index in self.graph.out.items() for f in index} | set(self._out)
+        return frozenset((f, r, t) for (f, r) in keys for t in self.targets(f, r))
+
+
+class Edit:
+    """A transaction that derives a new `State`; actions check preconditions first, then edit."""
+
+    __slots__ = ("base", "_out", "_in_add", "_in_del", "_states", "_grabbed")
+
+    def __init__(self, state: State):
+        self.base = state
+        self._out = dict(state._out)
+        self._in_add = dict(state._in_add)
+        self._in_del = dict(state._in_del)
+        self._states = dict(state._states)
+        self._grabbed = dict(state._grabbed)
+
+    def _current(self, key) -> tuple:
+        found = self._out.get(key)
+        return found if found is not None else tuple(self.base.graph.base_targets(*key))
+
+    def add(self, f: int, relation: str, t: int, both: bool = False) -> None:
+        """Add edge (f, relation, t) (and the reverse when `both`); adding an existing edge is a no-op."""
+        self._add(f, relation, t)
+        if both:
+            self._add(t, relation, f)
+
+    def _add(self, f, r, t) -> None:
+        key = (f, r)
+        current = self._current(key)
+        if t in current:
+            return
+        self._out[key] = current + (t,)
+        rkey = (t, r)
+        removed = self._in_del.get(rkey)
+        if removed and f in removed:
+            self._in_del[rkey] = removed - {f}
+        else:
+            self._in_add[rkey] = self._in_add.get(rkey, frozenset()) | {f}
+
+    def delete(self, f: int, relation: str, t: int, both: bool = False) -> None:
+        self._delete(f, relation, t)
+        if both:
+            self._delete(t, relation, f)
+
+    def _delete(self, f, r, t) -> None:
+        key = (f, r)
+        current = self._current(key)
+        if t not in current:
+            return
+        self._out[key] = tuple(x for x in current if x != t)
+        rkey = (t, r)
+        added = self._in_add.get(rkey)
+        if added and f in added:
+            self._in_add[rkey] = added - {f}
+        else:
+            self._in_del[rkey] = self._in_del.get(rkey, frozenset()) | {f}
+
+    def delete_all(self, node_id: int, relations, reverse: bool) -> None:
+        """Delete every edge from `node_id` with these relations (and into it when `reverse`)."""
+        view = self.view()
+        for r in relations:
+            for t in view.targets(node_id, r):
+                self._delete(node_id, r, t)
+            if reverse:
+                for f in view.sources(node_id, r):
+                    self._delete(f, r, node_id)
+
+    def set_states(self, node_id: int, remove=(), add=()) -> None:
+        states = [s for s in self.view().states_of(node_id) if s not in remove]
+        states.extend(s for s in add if s not in states)
+        self._states[node_id] = tuple(states)
+
+    def remember_grab(self, obj: int, origin) -> None:
+        self._grabbed[obj] = origin
+
+    def forget_grab(self, obj: int) -> None:
+        self._grabbed.pop(obj, None)
+
+    def view(self) -> State:
+        """The state as edited so far (effects that read the partly changed state, as VirtualHome's do)."""
+        return State(self.base.graph, self.base.char, self._out, self._in_add, self._in_del,
+                     self._states, self._grabbed)
+
+    def commit(self) -> State:
+        """The new snapshot. An `Edit` commits once: it hands its overlay to the new state."""
+        return State(self.base.graph, self.base.char, self._out, self._in_add, self._in_del,
+                     self._states, self._grabbed)
+
