@@ -21,7 +21,7 @@ def lhref(*args, stdin=None, env=None):
 
 
 def tree_files(directory):
-    return {p.relative_to(directory).as_posix(): p.read_bytes() for p in sorted(directory.rglob("*.json"))}
+    return {p.relative_to(directory).as_posix(): p.read_bytes() for p in sorted(directory.glob("*/*.json"))}
 
 
 def test_committed_vectors_pass_check():
