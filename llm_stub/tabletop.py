@@ -1,0 +1,239 @@
+"""The scripted tabletop LLM: a noisy code-writing expert and a reporter that read only their prompts.
+
+`ScriptedTabletopLLM.complete(request)` answers DAHLIA's requests by purpose:
+"code_plan" (a complete plan, or a repair plan when the prompt carries feedback),
+"parse_obj_name" / "parse_position" / "parse_function" (Table II's LMPs), and
+"report" / "parse_completion" (the reporter, `llm_stub.tabletop_reporter`).
+Every random choice comes from a stream seeded by the request's key and seed, so
+the same prompt gives the same answer and nothing else can influence it. The error
+model and its prompt-dependent effects are in docs/llm-stub.md, tabletop card.
+"""
+
+from __future__ import annotations
+
+import ast
+import re
+
+from llm_stub import tabletop_reporter
+from llm_stub.tabletop_plans import HELPERS, Slips, Writer, break_syntax
+from llm_stub.tabletop_repair import repair_plan
+from llm_stub.tabletop_tasks import AREAS, FAMILY_SKILLS, SEEN, SKILL_CUES, TABLE, colour_of, family_of, kind_of
+from reference.llm import LLMRequest, LLMResponse
+from reference.rng import seeded_rng
+
+# ---- the error model (calibrated once on CaP, original pool; docs/llm-stub.md, tabletop card) -----------------
+# Per family: (concept error rate, off-by-one geometry rate) with no helpful prompt content at all.
+# The a-priori guesses the calibration scales (written before any run; `lhref bench dahlia-calibrate`).
+CALIBRATION_PRIOR = {
+    "stack_all": (0.02, 0.02), "stack_by_size": (0.30, 0.20), "stack_by_colour": (0.25, 0.15),
+    "stack_selected": (0.30, 0.15), "stack_relative": (0.45, 0.40), "move_area": (0.15, 0.15),
+    "move_size_area": (0.25, 0.20), "bowls_matching": (0.40, 0.20), "bowls_mismatching": (0.50, 0.25),
+    "alternating": (0.40, 0.30),
+}
+# Seen families (A-J): a grid search of one multiplier per family on CaP over seeds 0-49, matching DAHLIA
+# Table III's CaP row (docs/llm-stub.md, tabletop card, "Calibration"); nothing else was fitted.
+CALIBRATED = {
+    "alternating": (0.6, 0.45), "bowls_matching": (0.8, 0.4), "bowls_mismatching": (0.95, 0.5),
+    "move_area": (0.375, 0.375), "move_size_area": (0.75, 0.6), "stack_all": (0.005, 0.005),
+    "stack_by_colour": (0.75, 0.45), "stack_by_size": (0.6, 0.4), "stack_relative": (0.95, 0.95),
+    "stack_selected": (0.9, 0.45),
+}
+# Unseen families (G1-G10): relative difficulties written down before any run, times the mean multiplier the
+# seen families needed (SEEN_SCALE, computed); Table IV was never used to set them.
+UNSEEN_PRIOR = {
+    "pyramid": (0.60, 0.50), "cube": (0.45, 0.35), "circle_zone": (0.40, 0.35), "circle_ball": (0.40, 0.35),
+    "concentric": (0.60, 0.45), "groups": (0.50, 0.40), "odd_counts": (0.45, 0.35), "majority": (0.35, 0.25),
+    "bisector": (0.75, 0.60), "fixtures": (0.75, 0.55),
+}
+SEEN_SCALE = sum(CALIBRATED[f][0] / CALIBRATION_PRIOR[f][0] for f in CALIBRATED) / len(CALIBRATED)
+BASE_RATES = {**CALIBRATED, **{f: (min(0.95, c * SEEN_SCALE), min(0.95, g * SEEN_SCALE))
+                               for f, (c, g) in UNSEEN_PRIOR.items()}}
+PARSE_RATE = 0.03  # wrong colour / wrong size word, each, where the family reads one
+FORGET_RATE = 0.15  # the plan skips uncovering when the objects line shows a cloth or a basket
+HELPER_RATE = 0.25  # the plan calls a helper it does not define (parse_function must supply it)
+SYNTAX_RATE = 0.02
+HELPER_FUNCTION_SLIP = 0.05  # parse_function writes a helper with an off-by-one
+
+# ---- prompt-dependent effects (fixed before calibration; never tuned afterwards) -------------------------
+RELEVANT_EXAMPLE = 0.6  # every skill the family needs appears in some example's code: concept, geometry x0.6
+COT_CUES = 0.7  # the examples carry '# Think:' reasoning comments: concept, geometry x0.7
+CURRICULUM_ORDER = 0.7  # the examples are ordered simple -> complex: concept, geometry x0.7
+REQUIREMENTS = 0.5  # the General Requirements section: parse errors x0.5, forgetting x0.6
+REQUIREMENTS_FORGET = 0.6
+UNCOVER_EXAMPLE = 0.5  # an example uncovers hidden objects: forgetting x0.5
+AXES = 0.8  # the axis table, for families that reason about directions: geometry x0.8
+REPAIR = 0.5  # a fresh plan written after feedback: every rate x0.5
+RELATIONAL = frozenset({"stack_relative", "move_area", "move_size_area", "bisector"})
+USES_COLOUR = frozenset({"stack_all", "stack_by_size", "stack_selected", "stack_relative", "alternating"})
+USES_SIZE = frozenset({"stack_by_size", "stack_selected", "move_size_area"})
+
+RULE = re.compile(r"^# -{10,}$", re.M)
+
+
+def sections(text: str) -> dict[str, str]:
+    """Appendix A's '# ----- / # Title / # -----' sections of a prompt, by title."""
+    parts = RULE.split(text)
+    found = {}
+    for i in range(1, len(parts) - 1, 2):
+        found[parts[i].strip().lstrip("# ").strip()] = parts[i + 1].strip("\n")
+    return found
+
+
+def current_task(text: str) -> tuple[list[str], str]:
+    """The objects line and the instruction of the current task (the last 'objects = [...]' of the prompt)."""
+    match = None
+    for match in re.finditer(r"^objects = (\[.*\])\n# (.+)$", text, flags=re.M):
+        pass
+    if match is None:
+        return [], ""
+    try:
+        names = ast.literal_eval(match.group(1))
+    except (ValueError, SyntaxError):
+        names = []
+    return [n for n in names if isinstance(n, str)], match.group(2).strip()
+
+
+def examples_of(text: str) -> list[str]:
+    """The example plans of the prompt, in prompt order (numbered '# i. title' blocks)."""
+    body = sections(text).get("Task Examples")
+    if body is None:  # the CaP layout has no section rules: the examples run up to the current task
+        start = text.find("# 1. ")
+        body = text[start:text.rfind("objects = ")] if start >= 0 else ""
+    return [b for b in re.split(r"^# \d+\. .*$", body, flags=re.M) if b.strip()]
+
+
+def complexity(example: str) -> int:
+    """How complex an example reads: its code statements, counting loops and definitions twice."""
+    code = [ln for ln in example.splitlines() if ln.strip() and not ln.strip().startswith("#")]
+    return len(code) + sum(1 for ln in code if ln.lstrip().startswith(("for ", "def ", "while ")))
+
+
+def prompt_effects(text: str, family: str) -> dict[str, float]:
+    """Multipliers on the base rates that the prompt text earns (docs/llm-stub.md, tabletop card)."""
+    examples = examples_of(text)
+    joined = "\n".join(examples)
+    reasoning = 1.0
+    if all(SKILL_CUES[s] in joined for s in FAMILY_SKILLS[family]):
+        reasoning *= RELEVANT_EXAMPLE
+    if "# Think:" in joined:
+        reasoning *= COT_CUES
+    ranks = [complexity(e) for e in examples]
+    if len(ranks) >= 3 and all(a <= b for a, b in zip(ranks, ranks[1:])):
+        reasoning *= CURRICULUM_ORDER
+    has_rules = "General Requirements" in sections(text)
+    geometry = reasoning * (AXES if family in RELATIONAL and "left: y-" in text else 1.0)
+    forget = (REQUIREMENTS_FORGET if has_rules else 1.0) * (UNCOVER_EXAMPLE if SKILL_CUES["cover"] in joined else 1.0)
+    return {"concept": reasoning, "geometry": geometry, "parse": REQUIREMENTS if has_rules else 1.0, "forget": forget}
+
+
+def draw_slips(rng, family: str, effects: dict[str, float], covers: bool, n_objects: int, scale: float = 1.0,
+               rates: dict | None = None) -> Slips:
+    """One sample's mistakes. Longer scenes err more (the horizon effect of the notes)."""
+    concept, geometry = (rates or BASE_RATES)[family]
+    horizon = max(0.6, 1.0 + 0.04 * (n_objects - 6))
+    return Slips(
+        colour=family in USES_COLOUR and rng.random() < PARSE_RATE * effects["parse"] * scale,
+        size=family in USES_SIZE and rng.random() < PARSE_RATE * effects["parse"] * scale,
+        geometry=rng.random() < min(0.95, geometry * effects["geometry"] * horizon * scale),
+        concept=rng.random() < min(0.95, concept * effects["concept"] * horizon * scale),
+        forget=covers and rng.random() < FORGET_RATE * effects["forget"] * scale,
+        helper=rng.random() < HELPER_RATE,
+        syntax=rng.random() < SYNTAX_RATE * scale,
+    )
+
+
+def write_plan(text: str, rng, rates: dict | None = None) -> str:
+    """A complete code plan for the current task; a repair plan when the prompt carries residuals."""
+    names, instruction = current_task(text)
+    found = family_of(instruction)
+    if found is None:
+        return "# I cannot map this instruction to a plan.\nprint('unsupported instruction')\n"
+    family, slots = found
+    feedback = sections(text).get("Feedback from the Previous Episodes", "")
+    covers = any(kind_of(n) in ("cloth", "basket") for n in names)
+    scale = REPAIR if feedback else 1.0
+    prefix = ""
+    if feedback:
+        kind, repaired = repair_plan(family, feedback, rng)
+        if kind == "targeted":
+            return f"```python\n{repaired}```\n"
+        prefix = repaired  # "rebuild": clear the blocks first, then a fresh plan; "fresh": nothing to clear
+    slips = draw_slips(rng, family, prompt_effects(text, family), covers, len(names), scale, rates)
+    colours = sorted({colour_of(n) for n in names if kind_of(n) in ("block", "zone", "bowl")})
+    use_lmps = "parse_obj_name()" in sections(text).get("General Requirements", "")
+    code = prefix + getattr(Writer(slots, slips, colours, covers, use_lmps), family)()
+    if slips.syntax:
+        code = break_syntax(code)
+    return f"```python\n{code}```\n"
+
+
+# ---- the LMPs (DAHLIA Table II) ------------------------------------------------------------------------
+
+
+def answer_parse_obj_name(text: str) -> str:
+    """Filter the context's names by the colour, size and kind words of the query."""
+    found = sections(text)
+    query, context = found.get("Query", ""), found.get("Context", "")
+    names = re.findall(r"'([^']+ with obj_id \d+)'", context)
+    words = set(re.findall(r"[a-z]+", query.lower()))
+    wanted = [n for n in names if kind_of(n) and (kind_of(n) in words or kind_of(n) + "s" in words)]
+    colours = {w for w in words if w in {colour_of(n) for n in names}}
+    if colours:
+        wanted = [n for n in wanted if colour_of(n) in colours]
+    for size in ("big", "small"):
+        if size in words:
+            wanted = [n for n in wanted if n.startswith(size + " ")]
+    one = "one object name" in query or re.search(r"\bthe \w+ (zone|bowl|ball)\b", query) and "list" not in query
+    return repr(wanted[0] if wanted else "") if one else repr(wanted)
+
+
+def answer_parse_position(text: str) -> str:
+    query = sections(text).get("Query", "").lower()
+    for name in sorted(AREAS, key=len, reverse=True):
+        if name in query:
+            return repr(AREAS[name])
+    if "centre" in query or "center" in query:
+        return repr([0.5, 0.0, 0.0])
+    return repr(TABLE)
+
+
+def answer_parse_function(text: str, rng) -> str:
+    """Helpers the stub knows by name (its skill library); others get a definition that raises."""
+    match = re.search(r"^([A-Za-z]\w*): used as$", sections(text).get("Function To Write", ""), flags=re.M)
+    name = match.group(1) if match else "helper"
+    if name in HELPERS:
+        source = HELPERS[name]
+        if name == "stack_blocks" and rng.random() < HELPER_FUNCTION_SLIP:
+            source = source.replace("for obj in objs:", "for obj in objs[:-1]:")
+        return f"```python\n{source}```\n"
+    return f"```python\ndef {name}(a=None, b=None, c=None):\n    raise ValueError('{name} is not a known skill')\n```\n"
+
+
+class ScriptedTabletopLLM:
+    """The scripted code-writing LLM and reporter of the tabletop (docs/llm-stub.md, tabletop card)."""
+
+    name = "scripted-tabletop-v1"
+
+    def __init__(self, rates: dict | None = None) -> None:
+        self.rates = rates  # per-family (concept, geometry) rates; None: BASE_RATES (only calibration passes others)
+
+    def complete(self, request: LLMRequest) -> LLMResponse:
+        text = "\n".join(m.content for m in request.messages if m.role != "assistant")
+        texts = []
+        for i in range(request.n):
+            rng = seeded_rng(request.key(), request.seed, i, "scripted-tabletop")
+            texts.append(self._answer(request.purpose, text, rng))
+        return LLMResponse(tuple(texts))
+
+    def _answer(self, purpose: str, text: str, rng) -> str:
+        if purpose == "code_plan":
+            return write_plan(text, rng, self.rates)
+        if purpose == "parse_obj_name":
+            return answer_parse_obj_name(text)
+        if purpose == "parse_position":
+            return answer_parse_position(text)
+        if purpose == "parse_function":
+            return answer_parse_function(text, rng)
+        if purpose in ("report", "parse_completion"):
+            return tabletop_reporter.judge(text, sections(text))
+        return ""

@@ -1,0 +1,110 @@
+"""The outer ring of DAHLIA: the tabletop world behind `reference.dahlia`'s Protocols, and the LLM choices.
+
+Shared by `lhref dahlia`, `lhref sandbox run`, `lhref bench table3/table4`, the
+golden suites and the tests. Only this ring imports `worlds/` and `llm_stub/`.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from reference import dahlia
+from reference.commands import CommandError
+from reference.llm import LLMError, MeteredLLM
+
+ACTIONS = frozenset({"put_first_on_second"})
+FRAME_DOC = ("workspace x in [0.25, 0.75], y in [-0.5, 0.5] metres; areas as [x_min, y_min, x_max, y_max]: "
+             "top left [0.25, -0.5, 0.5, 0.0], top right [0.25, 0.0, 0.5, 0.5], bottom left [0.5, -0.5, 0.75, 0.0], "
+             "bottom right [0.5, 0.0, 0.75, 0.5]")
+
+
+class TabletopWorld:
+    """`dahlia.DahliaWorld` over a reset `TabletopEnv`: instruction, perception, camera view, optional PNG."""
+
+    def __init__(self, env, images: bool = False, render_dir: Path | None = None) -> None:
+        self.env, self.images, self.render_dir, self.shots = env, images, render_dir, 0
+
+    @property
+    def instruction(self) -> str:
+        return self.env.instruction
+
+    def object_names(self) -> list[str]:
+        return self.env.api.get_obj_names()
+
+    def observe(self) -> dict:
+        return self.env.scene()
+
+    def image(self) -> str | None:
+        if not (self.images or self.render_dir):
+            return None
+        png = self.env.render_png()
+        if self.render_dir is not None:  # before/after of each episode: shot 1, 2 = episode 1; 3, 4 = episode 2 ...
+            self.shots += 1
+            episode, moment = (self.shots + 1) // 2, ("before" if self.shots % 2 else "after")
+            (self.render_dir / f"episode-{episode}-{moment}.png").write_bytes(png)
+        if not self.images:
+            return None
+        from llm_stub.openai_compat import png_data_url
+        return png_data_url(png)
+
+
+def api_callables(api) -> dict:
+    """The plan-facing API: exactly the public methods of TabletopAPI (DAHLIA Table I)."""
+    return {name: getattr(api, name) for name in sorted(dir(api)) if not name.startswith("_")
+            and callable(getattr(api, name))}
+
+
+def plan_interface(api) -> dahlia.PlanInterface:
+    from worlds.tabletop.errors import TabletopError
+    return dahlia.PlanInterface(api_callables(api), ACTIONS, (TabletopError,), FRAME_DOC)
+
+
+def tabletop_env(task: str, seed: int):
+    from worlds.tabletop import TASK_NAMES, TabletopEnv, TabletopError
+    if task not in TASK_NAMES:
+        raise CommandError(f"unknown task {task!r}; expected one of {', '.join(TASK_NAMES)}")
+    if seed < 0:
+        raise CommandError(f"--seed must be non-negative, got {seed}")
+    env = TabletopEnv()
+    try:
+        env.reset(task, seed)
+    except TabletopError as exc:
+        raise CommandError(str(exc)) from None
+    return env
+
+
+def make_llm(spec: str, model: str | None = None, record: str | None = None):
+    """--llm scripted | replay:FILE | openai:URL (with --model NAME); --record FILE wraps any of them."""
+    if spec == "scripted":
+        from llm_stub.tabletop import ScriptedTabletopLLM
+        llm = ScriptedTabletopLLM()
+    elif spec.startswith("replay:") and spec[7:]:
+        from llm_stub.recorded import ReplayLLM
+        try:
+            llm = ReplayLLM.from_file(Path(spec[7:]))
+        except LLMError as exc:
+            raise CommandError(str(exc)) from None
+    elif spec.startswith("openai:") and spec[7:]:
+        if not model:
+            raise CommandError("--llm openai:URL needs --model NAME")
+        from llm_stub.openai_compat import OpenAICompatLLM
+        try:
+            llm = OpenAICompatLLM(spec[7:], model)
+        except LLMError as exc:
+            raise CommandError(str(exc)) from None
+    else:
+        raise CommandError(f"--llm must be scripted, replay:FILE or openai:URL, got {spec!r}")
+    if record:
+        from llm_stub.recorded import RecordingLLM
+        llm = RecordingLLM(llm, Path(record))
+    return MeteredLLM(llm)
+
+
+def run_episode(task: str, seed: int, variant: str, llm, config: dahlia.Config | None = None,
+                images: bool = False, render_dir: Path | None = None) -> tuple[dahlia.DahliaResult, bool, object]:
+    """One DAHLIA run on a fresh scene; returns the loop's result, ground-truth success, the env."""
+    env = tabletop_env(task, seed)
+    world = TabletopWorld(env, images, render_dir)
+    result = dahlia.run_dahlia(world, plan_interface(env.api), llm, dahlia.VARIANTS[variant],
+                               config or dahlia.Config(seed=seed))
+    return result, env.success(), env

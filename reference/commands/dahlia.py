@@ -1,0 +1,208 @@
+"""`lhref dahlia`, `lhref sandbox run` and `lhref bench table3|table4`: DAHLIA on the tabletop (docs/dahlia.md).
+
+The loop is `reference.dahlia`; the world and the LLM are wired in
+`reference.commands._dahlia_wiring`. Benchmarks score ground truth (`env.success()`)
+after the loop ends; the loop itself only ever sees the reporter.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from reference import dahlia
+from reference.commands import CommandError
+from reference.commands._dahlia_wiring import make_llm, plan_interface, run_episode, tabletop_env
+from reference.sandbox import run_plan
+
+TABLE3 = ("A", "B", "C", "D", "E", "F", "G", "H", "I", "J")
+TABLE4 = ("G1", "G2", "G3", "G4", "G5", "G6", "G7", "G8", "G9", "G10")
+BENCH_ORDER = ("cap", "planner-only", "random", "full")
+# DAHLIA Tables III and IV (SR %), printed beside ours.
+PAPER = {
+    "cap": [86, 32, 42, 36, 10, 60, 38, 30, 22, 26, 6, 40, 32, 38, 0, 0, 44, 46, 0, 0],
+    "planner-only": [100, 88, 96, 60, 42, 76, 60, 80, 90, 90, 58, 76, 92, 100, 42, 98, 88, 88, 12, 8],
+    "random": [98, 96, 98, 50, 46, 68, 80, 92, 94, 80, 36, 38, 40, 90, 50, 90, 72, 66, 0, 0],
+    "full": [100, 100, 100, 48, 42, 88, 72, 100, 90, 80, 50, 100, 100, 100, 50, 100, 100, 90, 18, 10],
+}
+
+
+def _add_llm_flags(parser) -> None:
+    parser.add_argument("--llm", default="scripted", help="scripted | replay:FILE | openai:URL (default scripted)")
+    parser.add_argument("--model", help="model name for --llm openai:URL")
+    parser.add_argument("--record", metavar="FILE", help="append every LLM call to FILE (JSON Lines)")
+
+
+def register(subparsers) -> None:
+    run = subparsers.add_parser("dahlia", help="run DAHLIA's planner/reporter loop on one tabletop task",
+                                description="DAHLIA Sec. III: code plan -> sandbox -> reporter -> feedback, until the "
+                                            "reporter confirms success or the episode limit.")
+    run.add_argument("--task", required=True, help="task label: A-J or G1-G10")
+    run.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")
+    run.add_argument("--variant", default="full", choices=sorted(dahlia.VARIANTS), help="framework (default full)")
+    run.add_argument("--max-episodes", type=int, default=dahlia.Config.max_episodes, help="episode limit")
+    _add_llm_flags(run)
+    run.add_argument("--render", metavar="DIR", help="write before/after PNGs of every episode into DIR")
+    run.add_argument("--images", action="store_true", help="attach the PNGs to the reporter request (for a VLM)")
+    run.add_argument("--json", action="store_true", help="print one JSON object")
+    run.set_defaults(handler=_dahlia)
+
+    sandbox = subparsers.add_parser("sandbox", help="run a code plan file in the DAHLIA sandbox",
+                                    description="The code-plan sandbox of DAHLIA (docs/sandbox.md).")
+    sub = sandbox.add_subparsers(dest="sandbox_command", metavar="SUBCOMMAND", required=True)
+    plan = sub.add_parser("run", help="run PLAN.py against a task's initial scene",
+                          description="Runs a plan file against the initial scene of TASK/SEED with the API of "
+                                      "DAHLIA Table I only (no LMPs). Exits 0 whatever the plan did.")
+    plan.add_argument("plan", help="the plan file (Python source)")
+    plan.add_argument("--task", required=True, help="task label: A-J or G1-G10")
+    plan.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")
+    plan.add_argument("--json", action="store_true", help="print one JSON object")
+    plan.set_defaults(handler=_sandbox_run)
+
+
+def register_bench(bench_subparsers) -> None:
+    for name, tasks, table in (("table3", TABLE3, "III"), ("table4", TABLE4, "IV")):
+        bench = bench_subparsers.add_parser(name, help=f"DAHLIA Table {table}: SR per task and framework",
+                                            description=f"Success rate over seeds 0..N-1 for each task of DAHLIA "
+                                                        f"Table {table} and each framework, scored on the final state.")
+        bench.add_argument("--seeds", type=int, default=50, help="seeds per task (default 50)")
+        bench.add_argument("--variants", default=",".join(BENCH_ORDER), help="comma-separated frameworks")
+        bench.add_argument("--tasks", default=",".join(tasks), help="comma-separated tasks")
+        bench.add_argument("--json", action="store_true", help="print machine-readable JSON")
+        bench.set_defaults(handler=_bench, table=name)
+    calibrate = bench_subparsers.add_parser(
+        "dahlia-calibrate", help="re-run the scripted LLM's one-time calibration on CaP, Table III",
+        description="Grid search of one multiplier per seen task family on the scripted LLM's (concept, geometry) "
+                    "rates so that CaP's SR on A-J is nearest DAHLIA Table III. Prints the rates to paste into "
+                    "llm_stub/tabletop.py CALIBRATED; uses CaP and A-J only (docs/llm-stub.md, tabletop card).")
+    calibrate.add_argument("--seeds", type=int, default=50, help="seeds per task (default 50)")
+    calibrate.set_defaults(handler=_calibrate)
+
+
+def _dahlia(args) -> int:
+    if args.max_episodes < 1:
+        raise CommandError(f"--max-episodes must be at least 1, got {args.max_episodes}")
+    render = Path(args.render) if args.render else None
+    if render is not None:
+        render.mkdir(parents=True, exist_ok=True)
+    llm = make_llm(args.llm, args.model, args.record)
+    config = dahlia.Config(max_episodes=args.max_episodes, seed=args.seed)
+    tabletop_env(args.task, args.seed)  # bad task / seed: one-line error before anything runs
+    result, success, env = run_episode(args.task, args.seed, args.variant, llm, config, args.images, render)
+    episodes = [{"code": e.code, "status": e.status, "error": e.error, "actions": e.actions, "feedback": e.feedback,
+                 "helpers": e.helpers, "report": e.report} for e in result.episodes]
+    if args.json:
+        print(json.dumps({"task": args.task, "seed": args.seed, "variant": args.variant,
+                          "instruction": env.instruction, "success": success,
+                          "reported_success": result.reported_success, "episodes": episodes,
+                          "llm_calls": llm.calls}, sort_keys=True))
+        return 0
+    print(f"Task {args.task} seed {args.seed} ({args.variant}): {env.instruction}")
+    for i, e in enumerate(result.episodes, start=1):
+        print(f"\n=== episode {i}: {e.status}" + (f" ({e.error['type']}: {e.error['message']})" if e.error else ""))
+        for helper in e.helpers:
+            print("# generated by parse_function:\n" + helper.rstrip())
+        print(e.code.rstrip())
+        print(f"--- {len(e.actions)} actions: " + ", ".join(f"{a['call']}({', '.join(map(repr, a['args']))})"
+                                                          + ("" if a["ok"] else " FAILED") for a in e.actions[:40]))
+        print("--- reporter: " + ("success" if e.report and e.report.get("success") else "not complete"))
+        for line in e.feedback:
+            print("    " + line)
+    print(f"\nground truth: {'success' if success else 'failure'}; {llm.calls} LLM calls")
+    return 0
+
+
+def _sandbox_run(args) -> int:
+    try:
+        code = Path(args.plan).read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise CommandError(f"{args.plan}: not UTF-8 text") from None
+    env = tabletop_env(args.task, args.seed)
+    interface = plan_interface(env.api)
+    outcome = run_plan(code, interface.callables, set(interface.action_names), error_types=interface.error_types)
+    objects = {o["name"]: o["pos"] for o in env.state()["objects"]}  # final positions, hidden objects included
+    report = {**outcome.as_dict(), "objects": dict(sorted(objects.items()))}
+    report.pop("steps", None)
+    if args.json:
+        print(json.dumps(report, sort_keys=True))
+    else:
+        print(f"status: {outcome.status}" + (f" ({outcome.error['type']} at line {outcome.error['line']}: "
+                                             f"{outcome.error['message']})" if outcome.error else ""))
+        for a in outcome.actions:
+            print(f"  line {a['line']}: {a['call']}{tuple(a['args'])}" + ("" if a["ok"] else "  FAILED"))
+        if outcome.printed:
+            print("printed:\n" + outcome.printed.rstrip())
+    return 0
+
+
+def bench_rates(tasks, variants, seeds: int, progress=None, llm_factory=None) -> dict:
+    """Success rate (%) per variant and task over seeds 0..seeds-1 (the scripted LLM unless llm_factory)."""
+    rates: dict[str, dict[str, float]] = {}
+    for variant in variants:
+        rates[variant] = {}
+        for task in tasks:
+            wins = 0
+            for seed in range(seeds):
+                llm = llm_factory() if llm_factory else make_llm("scripted")
+                _, success, _ = run_episode(task, seed, variant, llm)
+                wins += success
+            rates[variant][task] = round(100.0 * wins / seeds, 1)
+            if progress:
+                progress(f"{variant} {task}: {wins}/{seeds}")
+    return rates
+
+
+def _split(spec: str, allowed, what: str) -> list[str]:
+    items = [s.strip() for s in spec.split(",") if s.strip()]
+    bad = [s for s in items if s not in allowed]
+    if not items or bad:
+        raise CommandError(f"unknown {what} {', '.join(bad) or repr(spec)}; expected some of {','.join(allowed)}")
+    return items
+
+
+def _bench(args) -> int:
+    if args.seeds < 1:
+        raise CommandError(f"--seeds must be at least 1, got {args.seeds}")
+    all_tasks = TABLE3 + TABLE4
+    tasks = _split(args.tasks, all_tasks, "task")
+    variants = _split(args.variants, BENCH_ORDER, "variant")
+    rates = bench_rates(tasks, variants, args.seeds, lambda line: print(line, file=sys.stderr))
+    if args.json:
+        print(json.dumps({"table": args.table, "seeds": args.seeds, "llm": "scripted", "success_rate": rates,
+                          "paper": {v: {t: PAPER[v][all_tasks.index(t)] for t in tasks} for v in variants}},
+                         sort_keys=True))
+        return 0
+    print(f"SR (%) over {args.seeds} seeds, scripted LLM; paper's figure in brackets")
+    print(f"{'framework':14s}" + "".join(f"{t:>11s}" for t in tasks))
+    for v in variants:
+        cells = "".join(f"{rates[v][t]:>6.0f} [{PAPER[v][all_tasks.index(t)]:>3d}]" for t in tasks)
+        print(f"{v:14s}{cells}")
+    return 0
+
+
+CALIBRATION_GRID = (0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0)
+
+
+def _calibrate(args) -> int:
+    """The calibration of docs/llm-stub.md, tabletop card: CaP on A-J only, one multiplier per family."""
+    if args.seeds < 1:
+        raise CommandError(f"--seeds must be at least 1, got {args.seeds}")
+    from llm_stub import tabletop as stub
+    from llm_stub.tabletop_tasks import family_of
+    from reference.llm import MeteredLLM
+    chosen = {}
+    for i, task in enumerate(TABLE3):
+        family = family_of(tabletop_env(task, 0).instruction)[0]
+        prior = stub.CALIBRATION_PRIOR[family]
+        best = None
+        for k in CALIBRATION_GRID:
+            rates = {**stub.BASE_RATES, family: (min(0.95, round(prior[0] * k, 3)), min(0.95, round(prior[1] * k, 3)))}
+            sr = bench_rates([task], ["cap"], args.seeds, llm_factory=lambda r=rates: MeteredLLM(
+                stub.ScriptedTabletopLLM(r)))["cap"][task]
+            if best is None or abs(sr - PAPER["cap"][i]) < best[0]:
+                best = (abs(sr - PAPER["cap"][i]), k, sr, rates[family])
+        chosen[family] = best[3]
+        print(f"{task} {family}: CaP {best[2]:.0f} [{PAPER['cap'][i]}] with x{best[1]} -> {best[3]}", file=sys.stderr)
+    print(json.dumps(chosen, sort_keys=True))
+    return 0

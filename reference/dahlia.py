@@ -1,0 +1,372 @@
+"""DAHLIA's planner/reporter episodic loop (DAHLIA Sec. III-A, III-C, III-D; Appendix A).
+
+Episode (Sec. III-A): prompt -> the LLM writes a complete code plan -> the plan runs
+open loop in the sandbox against the manipulation API -> the reporter compares the
+before/after observations with the instruction -> success, or structured feedback
+that the next episode's prompt carries. Until the reporter confirms success or
+`Config.max_episodes` is reached. The algorithm never sees ground truth: the outer
+ring scores the final world state itself.
+
+The world arrives through `DahliaWorld` (what a camera and a perception module
+give) and `PlanInterface` (the API callables a plan may call, their action names
+and typed errors); the LLM through `reference.llm.LLM`. The variants of Sec. IV
+(full, planner-only, random, CaP) are `Variant` values; see `VARIANTS`.
+"""
+
+from __future__ import annotations
+
+import ast
+import builtins
+import json
+import re
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Protocol
+
+from reference import dahlia_prompts as prompts
+from reference.dahlia_examples import CURRICULUM, Example
+from reference.dahlia_report import Report, ReportError, parse_report, render_feedback
+from reference.llm import LLM, LLMError, LLMRequest, Message, chat
+from reference.rng import seeded_rng
+from reference.sandbox import Budgets, run_plan, undefined_names
+
+
+class DahliaWorld(Protocol):
+    """What the loop may see of the world: the instruction, perception (names), the camera view."""
+
+    @property
+    def instruction(self) -> str: ...
+
+    def object_names(self) -> list[str]: ...
+
+    def observe(self) -> dict: ...  # camera view: {"objects": [...]} (the reporter's structured input)
+
+    def image(self) -> str | None: ...  # a PNG data URL for a VLM reporter, or None
+
+
+@dataclass(frozen=True)
+class PlanInterface:
+    """The API a plan may call (DAHLIA Table I): callables by name, which of them act, their error types."""
+
+    callables: Mapping[str, Callable]
+    action_names: frozenset[str]
+    error_types: tuple[type[Exception], ...] = ()
+    frame_doc: str = ""  # workspace description for parse_position
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One framework of DAHLIA Sec. IV (Tables III/IV).
+
+    ``closed_loop``: reporter feedback between episodes (Sec. III-D); ``ordered``:
+    examples in curriculum order (Sec. III-B.4), otherwise a seeded random order;
+    ``cot``: the examples keep their reasoning comments; ``style``: "dahlia"
+    (Appendix A) or "cap" (Code as Policies: API + examples + task).
+    """
+
+    name: str
+    closed_loop: bool
+    ordered: bool
+    cot: bool
+    style: str
+
+
+# Sec. IV: "DAHLIA (planner-only) ... operates in an open-loop manner but with the same in-context examples";
+# "DAHLIA (random) replaces progressive example ordering with randomly selected in-context examples and
+# omits CoT guidance"; CaP: "randomly ordered in-context examples", open loop.
+FULL = Variant("full", closed_loop=True, ordered=True, cot=True, style="dahlia")
+PLANNER_ONLY = Variant("planner-only", closed_loop=False, ordered=True, cot=True, style="dahlia")
+RANDOM = Variant("random", closed_loop=True, ordered=False, cot=False, style="dahlia")
+CAP = Variant("cap", closed_loop=False, ordered=False, cot=False, style="cap")
+VARIANTS: dict[str, Variant] = {v.name: v for v in (CAP, PLANNER_ONLY, RANDOM, FULL)}
+
+
+@dataclass(frozen=True)
+class Config:
+    """Constants of the loop; the paper fixes none of them (docs/spec-notes.md, "DAHLIA loop")."""
+
+    max_episodes: int = 5  # Sec. III-D iterates "until the reporter confirms task completion"; we cap it
+    function_depth: int = 2  # parse_function recursion limit for helpers that call missing helpers (CaP)
+    seed: int = 0
+    budgets: Budgets = Budgets()
+
+
+class LMPError(ValueError):
+    """An LMP could not answer (broken LLM output, backend failure): a plan error the reporter sees."""
+
+
+@dataclass
+class EpisodeRecord:
+    episode: int
+    code: str
+    helpers: list[str]
+    status: str  # sandbox status, or "no_code" / "llm_error"
+    error: dict | None
+    actions: list[dict]
+    printed: str
+    report: dict | None
+    feedback: list[str]
+
+    def as_dict(self) -> dict:
+        return {"episode": self.episode, "code": self.code, "helpers": self.helpers, "status": self.status,
+                "error": self.error, "actions": self.actions, "printed": self.printed, "report": self.report,
+                "feedback": self.feedback}
+
+
+@dataclass
+class DahliaResult:
+    variant: str
+    episodes: list[EpisodeRecord] = field(default_factory=list)
+    reported_success: bool = False
+
+
+# --------------------------------------------------------------------------- prompt assembly
+
+
+def arrange_examples(examples: Sequence[Example], variant: Variant, seed: int) -> list[tuple[str, str]]:
+    """Sec. III-B.4: curriculum order with CoT; the random variants shuffle with a seeded stream."""
+    chosen = sorted(examples, key=lambda e: e.complexity)
+    if not variant.ordered:
+        seeded_rng(seed, "dahlia.examples", variant.name).shuffle(chosen)
+    return [(e.title, e.render(cot=variant.cot)) for e in chosen]
+
+
+def api_doc(interface: PlanInterface, lmps: Mapping[str, Callable]) -> str:
+    """Appendix A "Existing Method Explanations": the API and the LMPs, from their docstrings."""
+    return prompts.method_explanations({**interface.callables, **lmps})
+
+
+def planner_request(variant: Variant, doc: str, examples: list[tuple[str, str]], names: Sequence[str],
+                    instruction: str, feedback: Sequence[str], seed: int) -> LLMRequest:
+    if variant.style == "cap":
+        text = prompts.cap_prompt(doc, examples, names, instruction)
+    else:
+        text = prompts.planner_prompt(doc, examples, names, instruction, feedback)
+    return LLMRequest(chat(PLANNER_SYSTEM, text), "code_plan", seed=seed)
+
+
+PLANNER_SYSTEM = "You write complete Python code plans for a tabletop robot. Answer with code only."
+REPORTER_SYSTEM = "You are the reporter of a tabletop robot: you judge task completion from observations."
+
+
+def first_text(response) -> str:
+    """The answer of a one-sample request; anything but a response with a string is an LLMError."""
+    texts = getattr(response, "texts", None)
+    if not isinstance(texts, (tuple, list)) or not texts or not isinstance(texts[0], str):
+        raise LLMError("the LLM returned no text")
+    return texts[0]
+
+
+def extract_code(text: str) -> str:
+    """The plan in an LLM answer: the ```python fenced blocks if any, else the whole text."""
+    blocks = re.findall(r"```(?:python|py)?[ \t]*\n(.*?)```", text, flags=re.S)
+    return ("\n".join(blocks) if blocks else text).strip("\n") + "\n" if (blocks or text.strip()) else ""
+
+
+# --------------------------------------------------------------------------- LMPs (Table II)
+
+
+class LMPs:
+    """The four LMPs of Table II, each an LLM call with its own prompt; callables a plan may use."""
+
+    def __init__(self, llm: LLM, interface: PlanInterface, seed: int) -> None:
+        self.llm, self.interface, self.seed = llm, interface, seed
+
+    def callables(self) -> dict[str, Callable]:
+        return {"parse_obj_name": self.parse_obj_name, "parse_position": self.parse_position,
+                "parse_completion": self.parse_completion}
+
+    def _ask(self, purpose: str, text: str) -> str:
+        try:
+            return first_text(self.llm.complete(LLMRequest(chat(prompts.LMP_SYSTEM, text), purpose, seed=self.seed)))
+        except LLMError as exc:
+            raise LMPError(f"{purpose}: {exc}") from None
+
+    @staticmethod
+    def _literal(purpose: str, text: str) -> object:
+        try:
+            return ast.literal_eval(extract_code(text).strip())
+        except (ValueError, SyntaxError, TypeError, MemoryError, RecursionError):
+            raise LMPError(f"{purpose}: the answer is not a Python literal: {text[:80]!r}") from None
+
+    def parse_obj_name(self, query, context):
+        """parse_obj_name(query=str1, context=str2) -> list or str
+        Usually return a list of str or just one str that is chosen out from str2 according to str1,
+        which performs as description. Possible to demand for wanted return format in str1.
+        """
+        value = self._literal("parse_obj_name", self._ask("parse_obj_name",
+                                                          prompts.parse_obj_name_prompt(str(query), str(context))))
+        if isinstance(value, str) or (isinstance(value, list) and all(isinstance(v, str) for v in value)):
+            return value
+        raise LMPError(f"parse_obj_name: expected a str or a list of str, got {type(value).__name__}")
+
+    def parse_position(self, query):
+        """parse_position(query=str) -> list
+        Convert a language description of a location into a position [x, y, z], a box
+        [x_min, y_min, x_max, y_max], or a list of positions. State the wanted format in the query.
+        """
+        value = self._literal("parse_position", self._ask("parse_position", prompts.parse_position_prompt(
+            str(query), self.interface.frame_doc)))
+        if _numbers(value):
+            return value
+        raise LMPError("parse_position: expected a list of numbers or of lists of numbers")
+
+    def parse_completion(self, query, context):
+        """parse_completion(query=str, context=str) -> dict
+        Judge whether the goal described in query holds in the context; returns
+        {"success": bool, "residuals": [...]} as the reporter does.
+        """
+        text = self._ask("parse_completion", prompts.parse_completion_prompt(str(query), str(context)))
+        try:
+            return parse_report(text).as_dict()
+        except ReportError as exc:
+            raise LMPError(f"parse_completion: {exc}") from None
+
+    def parse_function(self, code: str, known: set[str], doc: str, depth_limit: int) -> tuple[list[str], list[str]]:
+        """Table II parse_function(dsc): generate the helpers a plan calls but does not define (as CaP does),
+        recursively for helpers those call, up to ``depth_limit`` levels. Returns (helper sources, problems)."""
+        helpers: list[str] = []
+        problems: list[str] = []
+        pending = [(name, code, 1) for name in _undefined(code, known)]
+        defined = set(known)
+        while pending:
+            name, where, depth = pending.pop(0)
+            if name in defined:
+                continue
+            defined.add(name)
+            if depth > depth_limit:
+                problems.append(f"helper {name!r} not generated: parse_function depth limit {depth_limit}")
+                continue
+            usage = "\n".join(line for line in where.splitlines() if name + "(" in line)[:2000]
+            try:
+                source = extract_code(self._ask("parse_function", prompts.parse_function_prompt(name, usage, doc)))
+            except LMPError as exc:
+                problems.append(str(exc))
+                continue
+            if not _defines(source, name):
+                problems.append(f"parse_function: the answer does not define {name!r}")
+                continue
+            helpers.append(source)
+            pending.extend((sub, source, depth + 1) for sub in _undefined(source, defined | {name}))
+        return helpers, problems
+
+
+def _numbers(value: object) -> bool:
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return True
+    return isinstance(value, (list, tuple)) and len(value) > 0 and all(_numbers(v) for v in value)
+
+
+def _undefined(code: str, known: set[str]) -> list[str]:
+    try:
+        return undefined_names(code, known)
+    except (SyntaxError, ValueError, RecursionError, MemoryError):
+        return []  # the sandbox rejects the plan with its line
+
+
+def _defines(source: str, name: str) -> bool:
+    try:
+        tree = ast.parse(source)
+    except (SyntaxError, ValueError, RecursionError, MemoryError):
+        return False
+    return any(isinstance(n, ast.FunctionDef) and n.name == name for n in tree.body)
+
+
+# --------------------------------------------------------------------------- the reporter (Sec. III-D)
+
+
+def observation_text(view: dict) -> str:
+    """The camera view as the reporter reads it: one JSON object per visible object, in obj_id order."""
+    return "\n".join(json.dumps(o, sort_keys=True) for o in view.get("objects", ())) or "(nothing visible)"
+
+
+def execution_text(status: str, error: dict | None, n_actions: int) -> str:
+    if error is None:
+        return f"status {status}; {n_actions} actions"
+    return f"status {status}; {n_actions} actions; {error.get('type')} at line {error.get('line')}: {error.get('message')}"
+
+
+def report(llm: LLM, doc: str, examples: Sequence[tuple[str, str]], instruction: str, code: str, execution: str,
+           before: dict, after: dict, images: tuple[str, ...], seed: int) -> Report:
+    """Sec. III-D: the reporter judges the outcome from the instruction, the plan and paired observations.
+
+    An unreadable answer is a failed judgement with no residuals (redundant replanning, Sec. III-D)."""
+    text = prompts.reporter_prompt(doc, examples, instruction, code, execution, observation_text(before),
+                                   observation_text(after))
+    request = LLMRequest((Message("system", REPORTER_SYSTEM), Message("user", text, images)), "report", seed=seed)
+    try:
+        return parse_report(first_text(llm.complete(request)))
+    except (LLMError, ReportError) as exc:
+        return Report(False, (), note=f"the reporter's answer could not be used: {exc}")
+
+
+# --------------------------------------------------------------------------- the episodic loop (Sec. III-A)
+
+
+def run_dahlia(world: DahliaWorld, interface: PlanInterface, llm: LLM, variant: Variant = FULL,
+               config: Config = Config(), examples: Sequence[Example] = CURRICULUM,
+               arranged: Sequence[tuple[str, str]] | None = None) -> DahliaResult:
+    """DAHLIA Sec. III-A/C/D: plan, execute open loop, report; replan with feedback until success.
+
+    Open-loop variants (planner-only, CaP) run one episode and still record the reporter's view.
+    ``arranged`` gives the prompt's (title, text) examples directly (the golden vectors do).
+    Whatever the LLM writes, this returns: a bad plan is a failed episode with feedback."""
+    lmps = LMPs(llm, interface, config.seed)
+    doc = api_doc(interface, lmps.callables())
+    arranged = list(arranged) if arranged is not None else arrange_examples(examples, variant, config.seed)
+    callables = {**interface.callables, **lmps.callables()}
+    result = DahliaResult(variant.name)
+    feedback: list[str] = []
+    episodes = config.max_episodes if variant.closed_loop else 1
+    for number in range(1, episodes + 1):
+        before = world.observe()
+        images = tuple(i for i in (world.image(),) if i)
+        request = planner_request(variant, doc, arranged, world.object_names(), world.instruction,
+                                  feedback if variant.closed_loop else (), config.seed)
+        try:
+            code = extract_code(first_text(llm.complete(request)))
+        except LLMError as exc:
+            result.episodes.append(EpisodeRecord(number, "", [], "llm_error", {"type": "LLMError", "message": str(exc),
+                                                                                "line": None}, [], "", None, []))
+            break
+        record = _execute(code, callables, interface, lmps, doc, config, number)
+        after = world.observe()
+        images += tuple(i for i in (world.image(),) if i)
+        execution = execution_text(record.status, record.error, len(record.actions))
+        verdict = report(llm, doc, arranged, world.instruction, code, execution, before, after, images, config.seed)
+        record.report = verdict.as_dict()
+        record.feedback = render_feedback(number, record.status, record.error, verdict)
+        result.episodes.append(record)
+        if verdict.success and record.status == "ok":
+            result.reported_success = True
+            break
+        feedback = feedback + record.feedback
+    return result
+
+
+def _execute(code: str, callables: dict, interface: PlanInterface, lmps: LMPs, doc: str, config: Config,
+             number: int) -> EpisodeRecord:
+    """Sec. III-C: supply missing helpers (parse_function), then run the whole plan in the sandbox."""
+    if not code.strip():
+        return EpisodeRecord(number, code, [], "no_code", {"type": "NoCode", "message": "the planner wrote no code",
+                                                           "line": None}, [], "", None, [])
+    # Python's builtin names are never helpers to generate: the sandbox allows some and rejects the rest.
+    known = set(callables) | set(dir(builtins)) | {"math"}
+    helpers, problems = lmps.parse_function(code, known, doc, config.function_depth)
+    program = "\n\n".join(helpers + [code])
+    try:
+        outcome = run_plan(program, callables, set(interface.action_names), config.budgets,
+                           tuple(interface.error_types) + (LMPError,))
+    except Exception as exc:  # a world callable broke outside its documented errors: still a failed episode
+        return EpisodeRecord(number, code, helpers, "error", {"type": type(exc).__name__, "message": str(exc),
+                                                              "line": None}, [], "", None, [])
+    error = outcome.error
+    if error is not None and helpers and error.get("line"):
+        offset = program.count("\n") - code.count("\n")  # the helpers come first
+        if error["line"] > offset:
+            error = {**error, "line": error["line"] - offset}  # plan lines, as the planner wrote them
+        else:
+            error = {**error, "line": None, "message": "in a generated helper: " + error["message"]}
+    if problems and error is not None:
+        error = {**error, "message": error["message"] + "; " + "; ".join(problems)}
+    return EpisodeRecord(number, code, helpers, outcome.status, error, outcome.actions, outcome.printed, None, [])

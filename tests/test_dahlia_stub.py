@@ -1,0 +1,181 @@
+"""The scripted tabletop LLM and reporter (docs/llm-stub.md, tabletop card): reads only its prompt, seeded, documented slips."""
+
+import dataclasses
+import json
+
+import pytest
+
+from llm_stub import tabletop as stub
+from llm_stub.tabletop_plans import Slips, Writer, break_syntax
+from llm_stub.tabletop_repair import repair_plan
+from llm_stub.tabletop_tasks import colour_of, family_of, kind_of
+from reference import dahlia
+from reference.commands._dahlia_wiring import TabletopWorld, plan_interface, tabletop_env
+from reference.llm import LLMRequest, chat
+from reference.sandbox import run_plan
+from worlds.tabletop import TASK_NAMES
+
+PLANNER = dahlia.PLANNER_SYSTEM
+
+
+def planner_text(task, seed, variant=dahlia.FULL, feedback=()):
+    env = tabletop_env(task, seed)
+    interface = plan_interface(env.api)
+    lmps = dahlia.LMPs(stub.ScriptedTabletopLLM(), interface, seed)
+    doc = dahlia.api_doc(interface, lmps.callables())
+    request = dahlia.planner_request(variant, doc, dahlia.arrange_examples(dahlia.CURRICULUM, variant, seed),
+                                     env.api.get_obj_names(), env.instruction, feedback, seed)
+    return env, request
+
+
+def writer_for(env, slips):
+    names = env.api.get_obj_names()
+    family, slots = family_of(env.instruction)
+    covers = any(kind_of(n) in ("cloth", "basket") for n in names)
+    return family, Writer(slots, slips, sorted({colour_of(n) for n in names if kind_of(n) != "cloth"}), covers)
+
+
+def test_every_task_instruction_maps_to_a_family():
+    for task in TASK_NAMES:
+        assert family_of(tabletop_env(task, 0).instruction) is not None, task
+
+
+@pytest.mark.parametrize("task", TASK_NAMES)
+def test_slip_free_plan_of_every_family_runs_in_the_sandbox(task):
+    env = tabletop_env(task, 1)
+    family, writer = writer_for(env, Slips())
+    interface = plan_interface(env.api)
+    outcome = run_plan(getattr(writer, family)(), interface.callables, set(interface.action_names),
+                       error_types=interface.error_types)
+    assert outcome.status == "ok", outcome.error
+    assert outcome.actions
+
+
+def test_every_slip_kind_changes_the_plan_of_some_family():
+    for kind in ("colour", "size", "geometry", "concept", "forget", "helper"):
+        changed = []
+        for task in TASK_NAMES:
+            env = tabletop_env(task, 2)
+            family, plain = writer_for(env, Slips())
+            _, slipped = writer_for(env, Slips(**{kind: True}))
+            changed.append(getattr(plain, family)() != getattr(slipped, family)())
+        assert any(changed), kind
+
+
+def test_syntax_slip_is_rejected_with_a_line():
+    code = break_syntax("for i in range(2):\n    print(i)\n")
+    outcome = run_plan(code, {}, set())
+    assert outcome.status == "rejected" and outcome.error["line"] == 1
+
+
+def test_same_request_same_answer_and_the_answer_depends_only_on_the_request():
+    _, request = planner_text("B", 3)
+    llm = stub.ScriptedTabletopLLM()
+    first = llm.complete(request).texts
+    rebuilt = LLMRequest(chat(request.messages[0].content, request.messages[1].content), "code_plan",
+                         seed=request.seed)
+    assert stub.ScriptedTabletopLLM().complete(rebuilt).texts == first
+    assert len(stub.ScriptedTabletopLLM().complete(dataclasses.replace(request, n=3)).texts) == 3
+
+
+def test_prompt_effects_come_from_the_prompt_text():
+    _, full = planner_text("G3", 0, dahlia.FULL)
+    _, rand = planner_text("G3", 0, dahlia.RANDOM)
+    _, cap = planner_text("G3", 0, dahlia.CAP)
+    effects = {name: stub.prompt_effects(r.messages[1].content, "circle_zone") for name, r in
+               (("full", full), ("random", rand), ("cap", cap))}
+    assert effects["full"]["concept"] < effects["random"]["concept"] <= effects["cap"]["concept"]
+    assert effects["full"]["parse"] == effects["random"]["parse"] < effects["cap"]["parse"]
+    no_cot = full.messages[1].content.replace("# Think:", "#")
+    assert stub.prompt_effects(no_cot, "circle_zone")["concept"] > effects["full"]["concept"]
+
+
+def test_reading_the_current_task_and_examples_from_both_prompt_layouts():
+    env, full = planner_text("A", 2)
+    _, cap = planner_text("A", 2, dahlia.CAP)
+    for request in (full, cap):
+        names, instruction = stub.current_task(request.messages[1].content)
+        assert names == env.api.get_obj_names() and instruction == env.instruction
+        assert len(stub.examples_of(request.messages[1].content)) == len(dahlia.CURRICULUM)
+
+
+def test_repair_plan_targets_the_residuals_of_the_latest_episode():
+    feedback = ("# episode 1: a small red block with obj_id 3 at (0.400, 0.100, 0.020) is not yet stacked on "
+                "green zone with obj_id 1.\n"
+                "# episode 2: a small blue block with obj_id 4 at (0.400, 0.100, 0.020) is not yet moved to the "
+                "top right area.\n"
+                "# episode 2: a gray cloth with obj_id 6 at (0.3, 0.1, 0.04) is not yet moved to a free position to "
+                "uncover what lies beneath.\n")
+    kind, code = repair_plan("stack_all", feedback, _NoSkip())
+    assert kind == "targeted"
+    assert "obj_id 3" not in code
+    assert "put_first_on_second('small blue block with obj_id 4', get_random_free_pos(targ=None, search_area=" in code
+    assert "put_first_on_second('gray cloth with obj_id 6', get_random_free_pos(targ=None))" in code
+    assert repair_plan("pyramid", feedback, _NoSkip())[0] == "rebuild"
+    assert repair_plan("stack_all", "# episode 1: the plan stopped (error) with NameError at line 2: x",
+                       _NoSkip()) == ("fresh", "")
+
+
+class _NoSkip:
+    def random(self):
+        return 0.99
+
+
+@pytest.mark.parametrize("task", TASK_NAMES)
+def test_reporter_confirms_the_oracles_result_and_rejects_the_initial_scene(task):
+    for seed in (0, 1):
+        env = tabletop_env(task, seed)
+        world = TabletopWorld(env)
+        before = world.observe()
+        verdict_before = _judge(env.instruction, before, before)
+        env.run_oracle()
+        after = world.observe()
+        verdict = _judge(env.instruction, before, after)
+        if env.success():
+            assert verdict["success"], (seed, verdict["residuals"][:2])
+        assert not verdict_before["success"] and verdict_before["residuals"]
+
+
+def _judge(instruction, before, after):
+    text = dahlia.prompts.reporter_prompt("", dahlia.arrange_examples(dahlia.CURRICULUM, dahlia.FULL, 0), instruction,
+                                          "", "status ok", dahlia.observation_text(before),
+                                          dahlia.observation_text(after))
+    answer = stub.ScriptedTabletopLLM().complete(LLMRequest(chat("r", text), "report")).texts[0]
+    return json.loads(answer)
+
+
+def test_reporter_does_not_see_hidden_blocks_but_reports_a_draped_cloth():
+    env = tabletop_env("A", 2)  # a cloth hides the yellow block
+    view = TabletopWorld(env).observe()
+    verdict = _judge(env.instruction, view, view)
+    assert all("yellow" not in r["object"] for r in verdict["residuals"])
+    assert verdict["residuals"][0]["object"] == "gray cloth with obj_id 6"
+    assert verdict["residuals"][0]["action"] == "moved"
+
+
+def test_lmp_answers():
+    ctxt = "objects = ['small yellow block with obj_id 1', 'small red block with obj_id 2', 'blue zone with obj_id 3']"
+    ask = lambda purpose, text: stub.ScriptedTabletopLLM().complete(LLMRequest(chat("s", text), purpose)).texts[0]
+    names = ask("parse_obj_name", dahlia.prompts.parse_obj_name_prompt("movable yellow blocks, return a list", ctxt))
+    assert eval(names) == ["small yellow block with obj_id 1"]
+    zone = ask("parse_obj_name", dahlia.prompts.parse_obj_name_prompt("the blue zone, return one object name", ctxt))
+    assert eval(zone) == "blue zone with obj_id 3"
+    box = ask("parse_position", dahlia.prompts.parse_position_prompt("the top right area as a box", ""))
+    assert eval(box) == [0.25, 0.0, 0.5, 0.5]
+    helper = ask("parse_function", dahlia.prompts.parse_function_prompt("stack_blocks", "stack_blocks(b, z)", ""))
+    assert "def stack_blocks(objs, base):" in helper
+    unknown = dahlia.extract_code(ask("parse_function", dahlia.prompts.parse_function_prompt("fly", "fly()", "")))
+    assert run_plan(unknown + "fly()\n", {}, set()).error["type"] == "ValueError"
+
+
+def test_the_stub_imports_no_live_world_and_no_algorithm():
+    """Design rule: the scripted LLM sees only the request; it never touches a world, the loop or a variant."""
+    import ast
+    from pathlib import Path
+    root = Path(__file__).resolve().parent.parent / "llm_stub"
+    for path in sorted(root.glob("tabletop*.py")):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        imported = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module}
+        imported |= {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
+        assert not {m for m in imported if m.startswith(("worlds", "reference.dahlia", "reference.commands",
+                                                          "reference.sandbox"))}, path.name
