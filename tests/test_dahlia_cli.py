@@ -64,7 +64,7 @@ def test_same_output_under_any_hash_seed():
 @pytest.mark.parametrize("args, message", [
     (["dahlia", "--task", "Z"], "unknown task 'Z'"),
     (["dahlia", "--task", "A", "--seed", "-2"], "--seed must be non-negative"),
-    (["dahlia", "--task", "A", "--llm", "gpt"], "--llm must be scripted"),
+    (["dahlia", "--task", "A", "--llm", "gpt"], "unknown --llm"),
     (["dahlia", "--task", "A", "--llm", "openai:http://127.0.0.1:9"], "needs --model"),
     (["dahlia", "--task", "A", "--llm", "replay:does/not/exist.jsonl"], "cannot read recording"),
     (["dahlia", "--task", "A", "--max-episodes", "0"], "--max-episodes must be at least 1"),

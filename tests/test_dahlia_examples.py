@@ -3,7 +3,7 @@
 import pytest
 
 from reference import dahlia
-from reference.commands._dahlia_wiring import plan_interface, tabletop_env
+from reference.harness.tabletop import plan_interface, tabletop_env
 from reference.dahlia_examples import CURRICULUM, strip_cot
 from reference.sandbox import run_plan
 from llm_stub.tabletop import ScriptedTabletopLLM

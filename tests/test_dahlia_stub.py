@@ -10,7 +10,7 @@ from llm_stub.tabletop_plans import Slips, Writer, break_syntax
 from llm_stub.tabletop_repair import repair_plan
 from llm_stub.tabletop_tasks import colour_of, family_of, kind_of
 from reference import dahlia
-from reference.commands._dahlia_wiring import TabletopWorld, plan_interface, tabletop_env
+from reference.harness.tabletop import TabletopWorld, plan_interface, tabletop_env
 from reference.llm import LLMRequest, chat
 from reference.sandbox import run_plan
 from worlds.tabletop import TASK_NAMES

@@ -1,7 +1,7 @@
 """`lhref dahlia`, `lhref sandbox run` and `lhref bench table3|table4`: DAHLIA on the tabletop (docs/dahlia.md).
 
 The loop is `reference.dahlia`; the world and the LLM are wired in
-`reference.commands._dahlia_wiring`. Benchmarks score ground truth (`env.success()`)
+`reference.harness.tabletop`. Benchmarks score ground truth (`env.success()`)
 after the loop ends; the loop itself only ever sees the reporter.
 """
 
@@ -13,7 +13,7 @@ from pathlib import Path
 
 from reference import dahlia
 from reference.commands import CommandError
-from reference.commands._dahlia_wiring import make_llm, plan_interface, run_episode, tabletop_env
+from reference.harness.tabletop import make_llm, plan_interface, run_episode, tabletop_env
 from reference.sandbox import run_plan
 
 TABLE3 = ("A", "B", "C", "D", "E", "F", "G", "H", "I", "J")
@@ -29,9 +29,8 @@ PAPER = {
 
 
 def _add_llm_flags(parser) -> None:
-    parser.add_argument("--llm", default="scripted", help="scripted | replay:FILE | openai:URL (default scripted)")
-    parser.add_argument("--model", help="model name for --llm openai:URL")
-    parser.add_argument("--record", metavar="FILE", help="append every LLM call to FILE (JSON Lines)")
+    from reference.harness.llms import add_llm_arguments
+    add_llm_arguments(parser)
 
 
 def register(subparsers) -> None:
@@ -86,7 +85,7 @@ def _dahlia(args) -> int:
     render = Path(args.render) if args.render else None
     if render is not None:
         render.mkdir(parents=True, exist_ok=True)
-    llm = make_llm(args.llm, args.model, args.record)
+    llm = make_llm(args.llm, args.model, args.record, args.api_key_env)
     config = dahlia.Config(max_episodes=args.max_episodes, seed=args.seed)
     tabletop_env(args.task, args.seed)  # bad task / seed: one-line error before anything runs
     result, success, env = run_episode(args.task, args.seed, args.variant, llm, config, args.images, render)

@@ -69,13 +69,8 @@ def _tasks(spec: str) -> list[str]:
 
 
 def _env(task: str, seed: int):
-    from worlds.tabletop import TabletopEnv, TabletopError
-    env = TabletopEnv()
-    try:
-        env.reset(task, seed)
-    except TabletopError as exc:
-        raise CommandError(str(exc)) from None
-    return env
+    from reference.harness.tabletop import tabletop_env
+    return tabletop_env(task, seed)
 
 
 def _episode(args):

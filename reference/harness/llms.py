@@ -19,8 +19,13 @@ def add_llm_arguments(parser) -> None:
 
 
 def build_llm(args, scripted_factory) -> MeteredLLM:
-    """The LLM of ``args``, wrapped for recording and metering; LLMError on a bad spec."""
-    spec = args.llm
+    """The LLM of ``args`` (see `add_llm_arguments`), wrapped for recording and metering; LLMError on a bad spec."""
+    return make_llm(args.llm, args.model, args.record, scripted_factory, args.api_key_env)
+
+
+def make_llm(spec: str, model: str | None, record, scripted_factory,
+             api_key_env: str = "OPENAI_API_KEY") -> MeteredLLM:
+    """``scripted`` | ``replay:FILE`` | ``openai:BASE_URL`` (needs ``model``), optionally recorded to ``record``."""
     if spec == "scripted":
         llm = scripted_factory()
     elif spec.startswith("replay:"):
@@ -28,11 +33,11 @@ def build_llm(args, scripted_factory) -> MeteredLLM:
     elif spec.startswith("openai:"):
         from llm_stub.openai_compat import OpenAICompatLLM
 
-        if not args.model:
+        if not model:
             raise LLMError("--llm openai:... needs --model NAME")
-        llm = OpenAICompatLLM(spec[len("openai:"):], args.model, api_key_env=args.api_key_env)
+        llm = OpenAICompatLLM(spec[len("openai:"):], model, api_key_env=api_key_env)
     else:
         raise LLMError(f"unknown --llm {spec!r}: expected scripted, replay:FILE or openai:BASE_URL")
-    if args.record:
-        llm = RecordingLLM(llm, args.record)
+    if record:
+        llm = RecordingLLM(llm, Path(record))
     return MeteredLLM(llm)

@@ -71,7 +71,7 @@ def run_prompt(data: dict) -> dict:
 
 
 def _scene(task: str, seed: int):
-    from reference.commands._dahlia_wiring import TabletopWorld, plan_interface, tabletop_env
+    from reference.harness.tabletop import TabletopWorld, plan_interface, tabletop_env
     env = tabletop_env(task, seed)
     return env, TabletopWorld(env), plan_interface(env.api)
 

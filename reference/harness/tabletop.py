@@ -1,4 +1,4 @@
-"""The outer ring of DAHLIA: the tabletop world behind `reference.dahlia`'s Protocols, and the LLM choices.
+"""The tabletop world behind `reference.dahlia`'s Protocols, and the tabletop's LLM choices.
 
 Shared by `lhref dahlia`, `lhref sandbox run`, `lhref bench table3/table4`, the
 golden suites and the tests. Only this ring imports `worlds/` and `llm_stub/`.
@@ -73,31 +73,16 @@ def tabletop_env(task: str, seed: int):
     return env
 
 
-def make_llm(spec: str, model: str | None = None, record: str | None = None):
+def make_llm(spec: str, model: str | None = None, record: str | None = None,
+             api_key_env: str = "OPENAI_API_KEY") -> MeteredLLM:
     """--llm scripted | replay:FILE | openai:URL (with --model NAME); --record FILE wraps any of them."""
-    if spec == "scripted":
-        from llm_stub.tabletop import ScriptedTabletopLLM
-        llm = ScriptedTabletopLLM()
-    elif spec.startswith("replay:") and spec[7:]:
-        from llm_stub.recorded import ReplayLLM
-        try:
-            llm = ReplayLLM.from_file(Path(spec[7:]))
-        except LLMError as exc:
-            raise CommandError(str(exc)) from None
-    elif spec.startswith("openai:") and spec[7:]:
-        if not model:
-            raise CommandError("--llm openai:URL needs --model NAME")
-        from llm_stub.openai_compat import OpenAICompatLLM
-        try:
-            llm = OpenAICompatLLM(spec[7:], model)
-        except LLMError as exc:
-            raise CommandError(str(exc)) from None
-    else:
-        raise CommandError(f"--llm must be scripted, replay:FILE or openai:URL, got {spec!r}")
-    if record:
-        from llm_stub.recorded import RecordingLLM
-        llm = RecordingLLM(llm, Path(record))
-    return MeteredLLM(llm)
+    from llm_stub.tabletop import ScriptedTabletopLLM
+    from reference.harness import llms
+
+    try:
+        return llms.make_llm(spec, model, record, ScriptedTabletopLLM, api_key_env)
+    except LLMError as exc:
+        raise CommandError(str(exc)) from None
 
 
 def run_episode(task: str, seed: int, variant: str, llm, config: dahlia.Config | None = None,
