@@ -83,6 +83,8 @@ class Provided:
             interp.actions.append(entry)
         try:
             return self.function(*args, **kwargs)
+        except (BudgetExceeded, PlanError):
+            raise
         except interp.error_types as exc:
             if entry:
                 entry["ok"] = False
@@ -91,6 +93,10 @@ class Provided:
             if entry:
                 entry["ok"] = False
             raise PlanError("TypeError", f"{self.name}(): {exc}", interp.line, TypeError) from None
+        except Exception as exc:  # a callable's own failure: still a clean result, never a crash of the run
+            if entry:
+                entry["ok"] = False
+            raise PlanError(type(exc).__name__, f"{self.name}() failed: {exc}", interp.line, Exception) from None
 
 
 class PlanFunction:

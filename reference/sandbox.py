@@ -209,12 +209,12 @@ def _builtins() -> dict[str, object]:
 
 
 def undefined_names(code: str, known: set[str]) -> list[str]:
-    """Names a plan calls but neither defines nor receives, in order of first use.
+    """Names a plan calls but neither defines nor receives (nor finds among the sandbox's builtins), in order.
 
     DAHLIA's parse_function (after Code as Policies) generates these helpers before the plan runs.
     """
     tree = ast.parse(code)
-    defined = set(known)
+    defined = set(known) | set(_builtins()) | set(EXCEPTIONS)
     for node in ast.walk(tree):
         if isinstance(node, ast.FunctionDef):
             defined.add(node.name)

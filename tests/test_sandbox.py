@@ -252,3 +252,15 @@ def test_native_work_on_nested_values_is_bounded(code):
 def test_percent_formatting_is_refused():
     result, _ = run("x = '%999999999d' % 1")
     assert result.status == "error" and "f-string" in result.error["message"]
+
+
+def test_a_callable_that_fails_unexpectedly_is_a_clean_error_not_a_crash():
+    def broken(x):
+        raise RuntimeError("sensor offline")
+    result = run_plan("y = 1\nbroken(3)", {"broken": broken}, {"broken"})
+    assert result.status == "error" and result.error["type"] == "RuntimeError" and result.error["line"] == 2
+    assert result.actions == [{"call": "broken", "args": [3], "kwargs": {}, "line": 2, "ok": False}]
+
+
+def test_undefined_names_knows_the_sandbox_builtins():
+    assert undefined_names("x = len(sorted([1]))\nprint(abs(-1))\nhelper(x)", set()) == ["helper"]
