@@ -69,6 +69,7 @@ def register_bench(bench_subparsers) -> None:
         bench.add_argument("--variants", default=",".join(BENCH_ORDER), help="comma-separated frameworks")
         bench.add_argument("--tasks", default=",".join(tasks), help="comma-separated tasks")
         bench.add_argument("--json", action="store_true", help="print machine-readable JSON")
+        _add_llm_flags(bench)
         bench.set_defaults(handler=_bench, table=name)
     calibrate = bench_subparsers.add_parser(
         "dahlia-calibrate", help="re-run the scripted LLM's one-time calibration on CaP, Table III",
@@ -166,13 +167,15 @@ def _bench(args) -> int:
     all_tasks = TABLE3 + TABLE4
     tasks = _split(args.tasks, all_tasks, "task")
     variants = _split(args.variants, BENCH_ORDER, "variant")
-    rates = bench_rates(tasks, variants, args.seeds, lambda line: print(line, file=sys.stderr))
+    make_llm(args.llm, args.model, None, args.api_key_env)  # a bad --llm is one line before anything runs
+    factory = lambda: make_llm(args.llm, args.model, args.record, args.api_key_env)  # noqa: E731
+    rates = bench_rates(tasks, variants, args.seeds, lambda line: print(line, file=sys.stderr), factory)
     if args.json:
-        print(json.dumps({"table": args.table, "seeds": args.seeds, "llm": "scripted", "success_rate": rates,
+        print(json.dumps({"table": args.table, "seeds": args.seeds, "success_rate": rates,
                           "paper": {v: {t: PAPER[v][all_tasks.index(t)] for t in tasks} for v in variants}},
                          sort_keys=True))
         return 0
-    print(f"SR (%) over {args.seeds} seeds, scripted LLM; paper's figure in brackets")
+    print(f"SR (%) over {args.seeds} seeds, LLM {args.llm}; paper's figure in brackets")
     print(f"{'framework':14s}" + "".join(f"{t:>11s}" for t in tasks))
     for v in variants:
         cells = "".join(f"{rates[v][t]:>6.0f} [{PAPER[v][all_tasks.index(t)]:>3d}]" for t in tasks)

@@ -32,6 +32,8 @@ def register(sub) -> None:
                     "solved by the LLM-proposal A* (Sec. III-B). With --fig2, the task-tree algorithms alone on "
                     "the paper's Fig. 2 example, in a scripted world where the plate is on the table.")
     parser.add_argument("--fig2", action="store_true", help="the Fig. 2 task-tree example alone (no world, no LLM)")
+    from reference.harness.llms import add_llm_arguments
+    add_llm_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print the trace as one JSON object instead of text")
     parser.add_argument("--dot", type=Path, metavar="FILE", help="also write the executed tree as Graphviz DOT")
     parser.set_defaults(handler=_demo)
@@ -43,12 +45,17 @@ def _demo(args) -> int:
 
 def _episode(args) -> int:
     from llm_stub.household import ScriptedHouseholdLLM
+    from reference.commands import CommandError
     from reference.commands.tta import describe, run_episode
-    from reference.llm import MeteredLLM
+    from reference.harness.llms import build_llm
+    from reference.llm import LLMError
     from reference.tree_format import tree_from_json
 
-    llm = MeteredLLM(ScriptedHouseholdLLM())
-    record, result = run_episode(*DEMO_TASK, seed=0, llm=llm)
+    try:
+        llm = build_llm(args, ScriptedHouseholdLLM)
+        record, result = run_episode(*DEMO_TASK, seed=0, llm=llm)
+    except LLMError as exc:
+        raise CommandError(str(exc)) from None
     summary = {"task": record["id"], "goal": record["goal_text"], **result.summary(),
                "llm_calls": llm.calls, "prompt_chars": llm.prompt_chars}
     story = recovery_story(result)

@@ -1,0 +1,160 @@
+"""`lhref fixtures record|verify`: recorded LLM transcripts that replay offline, and drift detection.
+
+`fixtures/recorded/MANIFEST.json` lists each recording: the command that made it, which scripted
+LLM answered, and the SHA-256 of the command's output. `verify` checks, for every recording, that
+
+1. replaying it (`--llm replay:FILE`) reproduces the recorded output byte for byte (a prompt template
+   that changed shows up as a replay miss naming the request), and
+2. the scripted LLM still gives every recorded answer (a changed error model shows up as a
+   response that no longer matches, naming the file, line and purpose);
+
+and, for every `tta.episode` vector, that its inline transcript still matches the scripted LLM.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import io
+import json
+from pathlib import Path
+
+from reference.commands import CommandError
+
+RECORDED = Path(__file__).resolve().parents[2] / "fixtures" / "recorded"
+GOLDEN = Path(__file__).resolve().parents[2] / "fixtures" / "golden"
+
+# name -> (scripted LLM, command); one per kind of run: the demo, TTA* episodes, DAHLIA runs, one seed of each table
+RECORDINGS = {
+    "demo": ("household", ["demo", "--json"]),
+    "tta-base-hard-0003": ("household", ["tta", "--split", "base", "--difficulty", "hard", "--task", "3", "--json"]),
+    "tta-novel_scene-simple-0001": ("household", ["tta", "--split", "novel_scene", "--difficulty", "simple",
+                                                  "--task", "1", "--json"]),
+    "dahlia-A-seed1-full": ("tabletop", ["dahlia", "--task", "A", "--seed", "1", "--json"]),
+    "dahlia-G3-seed2-planner-only": ("tabletop", ["dahlia", "--task", "G3", "--seed", "2", "--variant",
+                                                  "planner-only", "--json"]),
+    "table3-one-seed": ("tabletop", ["bench", "table3", "--seeds", "1", "--json"]),
+    "table4-one-seed": ("tabletop", ["bench", "table4", "--seeds", "1", "--json"]),
+}
+
+
+def register(sub) -> None:
+    parser = sub.add_parser("fixtures", help="record LLM transcripts, or verify that they still replay",
+                            description="Recorded transcripts in fixtures/recorded/ (MANIFEST.json lists them).")
+    fixtures_sub = parser.add_subparsers(dest="fixtures_command", metavar="ACTION", required=True)
+    record = fixtures_sub.add_parser("record", help="re-run every recorded command with the scripted LLM, recording",
+                                     description="Rewrites fixtures/recorded/*.jsonl and MANIFEST.json.")
+    record.add_argument("--only", metavar="NAME", help="record this one only")
+    record.set_defaults(handler=_record)
+    verify = fixtures_sub.add_parser("verify", help="replay every recording and report any drift",
+                                     description="Exit status 1 when a replay differs, a request is no longer "
+                                                 "recorded, or the scripted LLM now answers differently.")
+    verify.set_defaults(handler=_verify)
+
+
+def _run(argv: list[str]) -> tuple[int, str, str]:
+    from reference.cli import main
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        status = main(argv)
+    return status, out.getvalue(), err.getvalue()
+
+
+def _digest(text: str) -> str:
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def _record(args) -> int:
+    if args.only and args.only not in RECORDINGS:
+        raise CommandError(f"unknown recording {args.only!r}; known: {', '.join(RECORDINGS)}")
+    RECORDED.mkdir(parents=True, exist_ok=True)
+    manifest = _manifest() if (RECORDED / "MANIFEST.json").exists() else {}
+    for name, (stub, argv) in RECORDINGS.items():
+        if args.only and name != args.only:
+            continue
+        path = RECORDED / f"{name}.jsonl"
+        path.unlink(missing_ok=True)
+        status, out, err = _run([*argv, "--record", str(path)])
+        if status != 0:
+            raise CommandError(f"{name}: the command failed: {err.strip()}")
+        manifest[name] = {"file": path.name, "stub": stub, "command": argv, "output_sha256": _digest(out)}
+        print(f"{name}: {len(path.read_text(encoding='utf-8').splitlines())} calls", flush=True)
+    text = json.dumps(dict(sorted(manifest.items())), indent=2, sort_keys=True) + "\n"
+    (RECORDED / "MANIFEST.json").write_text(text, encoding="utf-8")
+    return 0
+
+
+def _manifest() -> dict:
+    path = RECORDED / "MANIFEST.json"
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError) as exc:
+        raise CommandError(f"{path}: cannot read the manifest: {exc}") from None
+
+
+def _stub(kind: str):
+    if kind == "household":
+        from llm_stub.household import ScriptedHouseholdLLM
+        return ScriptedHouseholdLLM()
+    from llm_stub.tabletop import ScriptedTabletopLLM
+    return ScriptedTabletopLLM()
+
+
+def stub_drift(records, stub, where: str) -> str | None:
+    """The first recorded answer the scripted LLM no longer gives, described; None when all agree."""
+    for number, (request, response) in enumerate(records, start=1):
+        if stub.complete(request).texts != response.texts:
+            return (f"{where} call {number}: the scripted LLM now answers the {request.purpose!r} request "
+                    f"(key {request.key()[:12]}) differently")
+    return None
+
+
+def verify_recording(name: str, entry: dict) -> list[str]:
+    from llm_stub.recorded import load_records
+    from reference.llm import LLMError
+
+    problems = []
+    path = RECORDED / entry["file"]
+    status, out, err = _run([*entry["command"], "--llm", f"replay:{path}"])
+    if status != 0:
+        problems.append(f"{path.name}: the replay failed: {err.strip().removeprefix('lhref: error: ')}")
+    elif _digest(out) != entry["output_sha256"]:
+        problems.append(f"{path.name}: the replayed output differs from the recorded run")
+    try:
+        drift = stub_drift(load_records(path), _stub(entry["stub"]), path.name)
+    except LLMError as exc:
+        drift = str(exc)
+    if drift:
+        problems.append(drift)
+    return problems
+
+
+def verify_vector_transcripts() -> list[str]:
+    """Every tta.episode vector's inline LLM transcript against the scripted household LLM."""
+    from reference.harness.transcripts import transcript_llm
+
+    problems = []
+    stub = _stub("household")
+    for path in sorted((GOLDEN / "tta.episode").glob("*.json")):
+        calls = json.loads(path.read_text(encoding="utf-8"))["input"]["llm"]
+        drift = stub_drift(transcript_llm(calls).records, stub, f"tta.episode/{path.name}")
+        if drift:
+            problems.append(drift)
+    return problems
+
+
+def _verify(args) -> int:
+    manifest = _manifest()
+    problems = []
+    for name, entry in sorted(manifest.items()):
+        found = verify_recording(name, entry)
+        print(f"{'DRIFT' if found else 'ok   '} {entry['file']}")
+        problems += found
+    vector_problems = verify_vector_transcripts()
+    print(f"{'DRIFT' if vector_problems else 'ok   '} tta.episode vector transcripts")
+    problems += vector_problems
+    for problem in problems:
+        print(f"  {problem}")
+    print(f"fixtures verify: {len(problems)} problem(s)")
+    return 1 if problems else 0

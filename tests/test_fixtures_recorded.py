@@ -1,0 +1,53 @@
+"""Recorded transcripts replay byte for byte, and `lhref fixtures verify` names any drift."""
+
+import json
+import shutil
+
+import pytest
+
+pytest.importorskip("worlds.household")
+
+from reference.cli import main  # noqa: E402
+from reference.commands import fixtures  # noqa: E402
+
+
+def test_every_recording_replays_and_matches_the_scripted_llm(capsys):
+    assert main(["fixtures", "verify"]) == 0
+    assert "fixtures verify: 0 problem(s)" in capsys.readouterr().out
+
+
+def test_the_manifest_lists_every_recording():
+    manifest = json.loads((fixtures.RECORDED / "MANIFEST.json").read_text(encoding="utf-8"))
+    assert sorted(manifest) == sorted(fixtures.RECORDINGS)
+    for name, entry in manifest.items():
+        assert (fixtures.RECORDED / entry["file"]).exists(), name
+
+
+def _copy(tmp_path, monkeypatch, name):
+    entry = json.loads((fixtures.RECORDED / "MANIFEST.json").read_text(encoding="utf-8"))[name]
+    shutil.copy(fixtures.RECORDED / entry["file"], tmp_path / entry["file"])
+    monkeypatch.setattr(fixtures, "RECORDED", tmp_path)
+    return entry, tmp_path / entry["file"]
+
+
+def test_a_changed_answer_is_reported_as_drift(tmp_path, monkeypatch):
+    entry, path = _copy(tmp_path, monkeypatch, "dahlia-A-seed1-full")
+    lines = path.read_text(encoding="utf-8").splitlines()
+    record = json.loads(lines[-1])
+    record["response"]["texts"] = ["the task is done"] * len(record["response"]["texts"])
+    path.write_text("\n".join(lines[:-1] + [json.dumps(record)]) + "\n", encoding="utf-8")
+    problems = fixtures.verify_recording("dahlia-A-seed1-full", entry)
+    assert any(f"call {len(lines)}: the scripted LLM now answers the {record['request']['purpose']!r}" in p
+               for p in problems)
+
+
+def test_a_changed_prompt_is_a_replay_miss_naming_the_request(tmp_path, monkeypatch):
+    entry, path = _copy(tmp_path, monkeypatch, "demo")
+    lines = path.read_text(encoding="utf-8").splitlines()
+    first = json.loads(lines[0])
+    first["request"]["messages"][1]["content"] += " (an older template)"
+    from reference.llm import LLMRequest
+    first["key"] = LLMRequest.from_json(first["request"]).key()
+    path.write_text("\n".join([json.dumps(first)] + lines[1:]) + "\n", encoding="utf-8")
+    problems = fixtures.verify_recording("demo", entry)
+    assert any("the replay failed: replay miss" in p and "'plan' request" in p for p in problems)
