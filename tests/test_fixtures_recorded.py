@@ -51,3 +51,18 @@ def test_a_changed_prompt_is_a_replay_miss_naming_the_request(tmp_path, monkeypa
     path.write_text("\n".join([json.dumps(first)] + lines[1:]) + "\n", encoding="utf-8")
     problems = fixtures.verify_recording("demo", entry)
     assert any("the replay failed: replay miss" in p and "'plan' request" in p for p in problems)
+
+
+def test_a_vector_whose_transcript_drifted_is_named(tmp_path, monkeypatch):
+    from reference.golden import all_suites
+
+    name = "tta.episode"
+    case = all_suites()[name].cases()[0]
+    source = fixtures.GOLDEN / name / f"{case.case}.json"
+    (tmp_path / name).mkdir()
+    doc = json.loads(source.read_text(encoding="utf-8"))
+    doc["input"]["llm"][2]["response"]["texts"] = ["Navigate(moon)"]
+    (tmp_path / name / source.name).write_text(json.dumps(doc), encoding="utf-8")
+    monkeypatch.setattr(fixtures, "GOLDEN", tmp_path)
+    problems = fixtures.verify_vector_transcripts((name,))
+    assert any(f"{name}/{source.name} call 3" in p and "the response differs" in p for p in problems)

@@ -8,7 +8,8 @@ LLM answered, and the SHA-256 of the command's output. `verify` checks, for ever
 2. the scripted LLM still gives every recorded answer (a changed error model shows up as a
    response that no longer matches, naming the file, line and purpose);
 
-and, for every `tta.episode` vector, that its inline transcript still matches the scripted LLM.
+and, for every `tta.episode` and `dahlia.episode` vector, that re-recording it gives the same LLM
+transcript (the first differing call is named).
 """
 
 from __future__ import annotations
@@ -130,17 +131,30 @@ def verify_recording(name: str, entry: dict) -> list[str]:
     return problems
 
 
-def verify_vector_transcripts() -> list[str]:
-    """Every tta.episode vector's inline LLM transcript against the scripted household LLM."""
-    from reference.harness.transcripts import transcript_llm
+def verify_vector_transcripts(suites=("tta.episode", "dahlia.episode")) -> list[str]:
+    """Re-record each episode vector's LLM transcript and name the first call that differs from the committed one."""
+    from reference.golden import all_suites
 
     problems = []
-    stub = _stub("household")
-    for path in sorted((GOLDEN / "tta.episode").glob("*.json")):
-        calls = json.loads(path.read_text(encoding="utf-8"))["input"]["llm"]
-        drift = stub_drift(transcript_llm(calls).records, stub, f"tta.episode/{path.name}")
-        if drift:
-            problems.append(drift)
+    for name in suites:
+        for case in all_suites()[name].cases():
+            path = GOLDEN / name / f"{case.case}.json"
+            if not path.exists():
+                problems.append(f"{name}/{path.name}: not committed (run `lhref golden regen`)")
+                continue
+            committed = json.loads(path.read_text(encoding="utf-8"))["input"]["llm"]
+            fresh = case.input["llm"]
+            for number, (old, new) in enumerate(zip(committed, fresh), start=1):
+                if old != new:
+                    what = "request" if old.get("request", old.get("sha256")) != new.get("request", new.get("sha256")) \
+                        else "response"
+                    purpose = (old.get("request") or old).get("purpose")
+                    problems.append(f"{name}/{path.name} call {number} ({purpose!r}): the {what} differs from what "
+                                    "the scripted LLM and the world give now")
+                    break
+            else:
+                if len(committed) != len(fresh):
+                    problems.append(f"{name}/{path.name}: {len(committed)} recorded calls, {len(fresh)} now")
     return problems
 
 
@@ -152,7 +166,7 @@ def _verify(args) -> int:
         print(f"{'DRIFT' if found else 'ok   '} {entry['file']}")
         problems += found
     vector_problems = verify_vector_transcripts()
-    print(f"{'DRIFT' if vector_problems else 'ok   '} tta.episode vector transcripts")
+    print(f"{'DRIFT' if vector_problems else 'ok   '} tta.episode and dahlia.episode vector transcripts")
     problems += vector_problems
     for problem in problems:
         print(f"  {problem}")
