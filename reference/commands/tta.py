@@ -14,8 +14,8 @@ def register(sub) -> None:
                             description="Plan proposals -> task tree (Alg. 1) -> expansion (Alg. 2) -> execution with "
                                         "backtracking (Alg. 3), each subtask solved by the LLM-proposal A* (Sec. III-B).")
     parser.add_argument("--split", default="base", help="task split (base, novel_scene, novel_object, novel_task, "
-                                                        "novel_composition, scaling-goals_N)")
-    parser.add_argument("--difficulty", default="hard", help="simple or hard")
+                                                        "novel_composition; scaling with --difficulty goals_1 .. goals_6)")
+    parser.add_argument("--difficulty", default="hard", help="simple or hard (goals_N for the scaling split)")
     parser.add_argument("--task", type=int, default=0, help="task index within the split (default 0)")
     parser.add_argument("--seed", type=int, default=0, help="episode seed, passed to every LLM request")
     parser.add_argument("--embedding", default="hashgram-v1", choices=("hashgram-v1", "all-MiniLM-L6-v2"),
