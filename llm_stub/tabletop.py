@@ -226,6 +226,9 @@ class ScriptedTabletopLLM:
         return LLMResponse(tuple(texts))
 
     def _answer(self, purpose: str, text: str, rng) -> str:
+        kitchen = _kitchen_answer(purpose, text, rng)  # the kitchen subtasks of DAHLIA Table V (issue 9)
+        if kitchen is not None:
+            return kitchen
         if purpose == "code_plan":
             return write_plan(text, rng, self.rates)
         if purpose == "parse_obj_name":
@@ -237,3 +240,21 @@ class ScriptedTabletopLLM:
         if purpose in ("report", "parse_completion"):
             return tabletop_reporter.judge(text, sections(text))
         return ""
+
+
+# ---- dispatch hook: the kitchen subtasks (DAHLIA Table V) live in llm_stub.tabletop_kitchen ----------------------
+def _kitchen_answer(purpose: str, text: str, rng) -> str | None:
+    """A kitchen instruction gets the kitchen skills and reporter; None leaves every other request unchanged."""
+    from llm_stub import tabletop_kitchen, tabletop_kitchen_reporter
+    if purpose == "code_plan":
+        names, instruction = current_task(text)
+        if tabletop_kitchen.read(instruction) is None:
+            return None
+        feedback = sections(text).get("Feedback from the Previous Episodes", "")
+        return tabletop_kitchen.write_plan(names, instruction, feedback, rng)
+    if purpose in ("report", "parse_completion"):
+        found = sections(text)
+        if tabletop_kitchen.read(found.get("Task Instruction", found.get("Goal", "")).strip()) is None:
+            return None
+        return tabletop_kitchen_reporter.judge(found)
+    return None

@@ -1,0 +1,91 @@
+"""`lhref kitchen scene|run`: the kitchen subtasks of DAHLIA Table V on the command line (docs/tabletop.md).
+
+`scene` prints a subtask's instruction and the camera's view (blocks, fixtures with
+their joint readings, the kettle); `run` runs DAHLIA's loop on one subtask and seed
+and scores ground truth afterwards. `lhref bench table5` is in `table5.py`.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from reference import dahlia
+from reference.commands import CommandError
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("kitchen", help="the CALVIN / Franka Kitchen subtasks of DAHLIA Table V",
+                                   description="Articulated fixtures on the tabletop and the twelve subtasks of "
+                                               "DAHLIA Table V.")
+    sub = parser.add_subparsers(dest="kitchen_command", metavar="SUBCOMMAND", required=True)
+    scene = sub.add_parser("scene", help="print a subtask's instruction and what the camera sees",
+                           description="Print the instruction and the camera's view of TASK under SEED.")
+    _common(scene)
+    scene.add_argument("--after-oracle", action="store_true", help="show the scene after the scripted oracle")
+    scene.add_argument("--render", metavar="PNG", help="also write the scene as a PNG")
+    scene.set_defaults(handler=_scene)
+    run = sub.add_parser("run", help="run DAHLIA's planner/reporter loop on one subtask",
+                         description="DAHLIA Sec. III on a kitchen subtask; ground truth is scored after the loop.")
+    _common(run)
+    run.add_argument("--variant", default="full", choices=sorted(dahlia.VARIANTS), help="framework (default full)")
+    run.add_argument("--max-episodes", type=int, default=dahlia.Config.max_episodes, help="episode limit")
+    from reference.harness.llms import add_llm_arguments
+    add_llm_arguments(run)
+    run.add_argument("--render", metavar="DIR", help="write before/after PNGs of every episode into DIR")
+    run.set_defaults(handler=_run)
+
+
+def _common(parser) -> None:
+    parser.add_argument("--task", required=True, help="subtask: lift_block, rotate_block, ..., hinge_cabinet")
+    parser.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def _scene(args) -> int:
+    from reference.harness.kitchen import kitchen_env
+    env = kitchen_env(args.task, args.seed)
+    if args.after_oracle:
+        env.run_oracle()
+    if args.render:
+        Path(args.render).write_bytes(env.render_png())
+    data = {"task": args.task, "seed": args.seed, "instruction": env.instruction, "params": env.episode.params,
+            "success": env.success(), "scene": env.scene()}
+    if args.json:
+        print(json.dumps(data, sort_keys=True))
+        return 0
+    print(f"{args.task} seed {args.seed}: {env.instruction}")
+    for rec in data["scene"]["objects"]:
+        extra = {k: rec[k] for k in ("q", "limits", "on", "held") if k in rec}
+        print(f"  {rec['name']:40s} at {rec['position']}" + (f"  {extra}" if extra else ""))
+    print(f"success: {data['success']}")
+    return 0
+
+
+def _run(args) -> int:
+    from reference.harness.kitchen import kitchen_env, run_episode
+    from reference.harness.tabletop import make_llm
+    if args.max_episodes < 1:
+        raise CommandError(f"--max-episodes must be at least 1, got {args.max_episodes}")
+    kitchen_env(args.task, args.seed)  # bad task / seed: one-line error before anything runs
+    render = Path(args.render) if args.render else None
+    if render is not None:
+        render.mkdir(parents=True, exist_ok=True)
+    llm = make_llm(args.llm, args.model, args.record, args.api_key_env)
+    result, success, env = run_episode(args.task, args.seed, args.variant, llm,
+                                       dahlia.Config(max_episodes=args.max_episodes, seed=args.seed),
+                                       render_dir=render)
+    if args.json:
+        print(json.dumps({"task": args.task, "seed": args.seed, "variant": args.variant,
+                          "instruction": env.instruction, "success": success,
+                          "reported_success": result.reported_success,
+                          "episodes": [e.as_dict() for e in result.episodes], "llm_calls": llm.calls}, sort_keys=True))
+        return 0
+    print(f"{args.task} seed {args.seed} ({args.variant}): {env.instruction}")
+    for i, e in enumerate(result.episodes, start=1):
+        print(f"\n=== episode {i}: {e.status}" + (f" ({e.error['type']}: {e.error['message']})" if e.error else ""))
+        print(e.code.rstrip())
+        for line in e.feedback:
+            print("    " + line)
+    print(f"\nground truth: {'success' if success else 'failure'}; {llm.calls} LLM calls")
+    return 0
