@@ -1,7 +1,8 @@
 """The scripted household LLM: a noisy commonsense expert that reads only its prompt (docs/llm-stub.md).
 
 It answers the TTA* requests of `reference.prompts` (purposes ``plan``,
-``alternatives``, ``propose_actions``, ``future``) from the request text alone:
+``alternatives``, ``propose_actions``, ``future``; the baselines' ``cot_plan``, ``program``,
+``program_replan`` are answered by `llm_stub.household_baselines`) from the request text alone:
 the goal sentence, the observation, the action history, the planner style. It is
 deterministic: every sample is drawn from `seeded_rng("household-llm", key, i)`,
 the key being the SHA-256 of the whole request (messages, n, temperature, seed,
@@ -20,7 +21,7 @@ from reference.llm import LLMRequest, LLMResponse
 from reference.rng import seeded_rng
 
 # ---- the error model (docs/llm-stub.md); rates are per goal clause, per plan or per sample ----
-P_FORGET_GOAL = 0.05  # a plan leaves out one goal clause (decomposition error)
+P_FORGET_GOAL = 0.015  # a plan leaves out one goal clause (decomposition error); calibrated, was 0.05
 P_WRONG_OBJECT = 0.03  # a plan names another object of the same kind (grounding error)
 P_JUNK_LINE = 0.05  # a plan contains a line that is not a subtask
 P_ALTERNATIVE_ODD = 0.10  # an alternative location comes from a vague prior instead of commonsense
@@ -31,6 +32,13 @@ P_FUTURE_OFF = 0.30  # a future sequence is one action too long or too short
 P_FUTURE_WILD = 0.05  # a future sequence has an arbitrary length (0-9)
 STEPS_PER_GOAL = 4  # its rough estimate of the actions one more goal clause takes
 EXPLORATION = 0.25  # at temperature T a proposal departs from the best action with probability EXPLORATION * T
+# horizon effect: the j-th clause or line of one answer errs at its rate x (1 + HORIZON_GROWTH * j); calibrated, was 0
+HORIZON_GROWTH = 3.0
+
+
+def horizon(j: int) -> float:
+    """The horizon factor of the j-th (0-based) clause or line the model writes in one answer."""
+    return 1.0 + HORIZON_GROWTH * j
 
 STYLE_WORDS = {"shortest": "direct", "careful": "thorough", "first looks": "search-first"}
 
@@ -45,6 +53,10 @@ class ScriptedHouseholdLLM:
         key = request.key()
         answer = {"plan": self._plan, "alternatives": self._alternatives,
                   "propose_actions": self._propose, "future": self._future}.get(request.purpose)
+        if answer is None:  # the baseline prompts (CoT, ProgPrompt): llm_stub/household_baselines.py
+            from llm_stub.household_baselines import ANSWERS
+
+            answer = ANSWERS.get(request.purpose)
         texts = []
         for i in range(request.n):
             rng = seeded_rng("household-llm", key, i)
@@ -58,8 +70,8 @@ class ScriptedHouseholdLLM:
         style = next((s for word, s in STYLE_WORDS.items() if word in info.get("Style", "")), "direct")
         obs = observation(block(text, "Observation"))
         lines: list[str] = []
-        for clause in parse_goal(info.get("Goal", "")):
-            if clause["relation"] is None or rng.random() < P_FORGET_GOAL:
+        for j, clause in enumerate(parse_goal(info.get("Goal", ""))):
+            if clause["relation"] is None or rng.random() < P_FORGET_GOAL * horizon(j):
                 continue
             if clause["relation"] == "STATE":
                 verb = "SwitchOn" if clause["state"] == "ON" else "SwitchOff"
@@ -67,7 +79,7 @@ class ScriptedHouseholdLLM:
                 lines.append(f"{verb}({clause['target']})")
                 continue
             obj, target = clause["object"], clause["target"]
-            if rng.random() < P_WRONG_OBJECT:
+            if rng.random() < P_WRONG_OBJECT * horizon(j):
                 obj = _sibling_class(obj, rng)
             where = _guess_location(obj, obs, rng, temperature)
             if style in ("thorough", "search-first"):
@@ -120,10 +132,10 @@ class ScriptedHouseholdLLM:
             return kind, args, 0
         rng = seeded_rng("household-llm-goal", subtask, seed)
         clauses = []
-        for clause in parse_goal(subtask):
-            if clause["relation"] is None or rng.random() < P_FORGET_GOAL:
+        for j, clause in enumerate(parse_goal(subtask)):
+            if clause["relation"] is None or rng.random() < P_FORGET_GOAL * horizon(j):
                 continue
-            if clause["relation"] != "STATE" and rng.random() < P_WRONG_OBJECT:
+            if clause["relation"] != "STATE" and rng.random() < P_WRONG_OBJECT * horizon(j):
                 clause = {**clause, "object": _sibling_class(clause["object"], rng)}
             clauses.append(clause)
         step = skills.goal_step(clauses, obs, hist)

@@ -88,3 +88,47 @@ def parse_future(text: str) -> tuple[int | None, list[str]]:
     if count == 0 and not done:
         return None, rejected
     return count, rejected
+
+
+# ---- baseline plans (reference/baselines/cot.py, progprompt.py) ------------------------------------------
+
+_CONTINUE = re.compile(r"^\s*continue\.?\s*$", re.IGNORECASE)
+_ASSERT = re.compile(r"^\s*assert\s+close\s+to\s+(<[^<>]+>\s*\(\d+\))\s+else:\s*(.+?)\s*$", re.IGNORECASE)
+
+
+@dataclass(frozen=True)
+class PlanStep:
+    """One line of a script plan: ``action`` (normalised line), ``assert`` (close-to target, recovery
+    line), ``header`` (a ``# ...`` comment naming a part of the goal), ``continue``, or ``bad`` (unparseable)."""
+
+    kind: str
+    text: str
+    recovery: str | None = None
+
+
+def parse_script_plan(text: str) -> list[PlanStep]:
+    """A CoT plan (the lines after a ``Plan:`` line, if any) or a ProgPrompt program, in order.
+
+    Unparseable lines are kept as ``bad`` steps: the executor meets them where they stand, as an
+    environment meets a line it cannot run.
+    """
+    lines = text.splitlines()
+    starts = [i for i, l in enumerate(lines) if l.strip().lower() == "plan:"]
+    if starts:
+        lines = lines[starts[-1] + 1:]
+    steps = []
+    for line in lines:
+        if not line.strip():
+            continue
+        if line.strip().startswith("#"):
+            steps.append(PlanStep("header", line.strip()))
+        elif _CONTINUE.match(line):
+            steps.append(PlanStep("continue", "CONTINUE"))
+        elif (m := _ASSERT.match(line)) and _ACTION.match(m.group(2)):
+            steps.append(PlanStep("assert", " ".join(m.group(1).replace("(", " (").split()),
+                                  normalise_action(_ACTION.match(m.group(2)).group(1))))
+        elif m := _ACTION.match(line):
+            steps.append(PlanStep("action", normalise_action(m.group(1))))
+        else:
+            steps.append(PlanStep("bad", line.strip()))
+    return steps

@@ -82,3 +82,65 @@ def future_prompt(goal: str, subtask: str, observation: str, history: Sequence[s
             "After this action, which actions are still needed to finish the subtask? Write them as "
             "script lines, one per line, or write DONE if none are needed.")
     return chat(ACTOR_SYSTEM, user)
+
+
+# =============================================================================================
+# Baseline prompts (TTA* Sec. IV-B baselines). Not used by TTA*; the `baselines.*` vectors pin them.
+# =============================================================================================
+
+SCRIPT_PLAN_RULES = ("Objects are written <class> (id) as they appear in the observation; you do not know the ids of "
+                     "objects you cannot see. If the plan needs something you cannot see yet, write the actions up "
+                     "to the point where you will see it (walk to the room, open the container) and end with the "
+                     "line CONTINUE. If the goal will hold after your plan, end without CONTINUE.")
+
+
+def cot_plan_prompt(goal: str, observation: str, history: Sequence[str], failure: str = "") -> tuple[Message, ...]:
+    """CoT (Wei et al. 2022) as TTA* Sec. IV-B runs it: reason step by step, then the whole plan in one pass.
+
+    ``failure`` names the step where the previous plan failed (global replanning), if it did.
+    """
+    user = (f"Goal: {goal}\n"
+            f"Observation:\n{observation}\n"
+            f"Actions so far:\n{_history_block(history)}\n"
+            + (f"The previous plan failed at: {failure}\n" if failure else "")
+            + f"{SCRIPT_PLAN_RULES}\n"
+            "Let's think step by step about what the goal needs, then write the whole plan after a line "
+            "'Plan:', one script line per line.")
+    return chat(ACTOR_SYSTEM, user)
+
+
+# ProgPrompt (Singh et al. 2023): a program with a comment per goal part and assertions with recovery actions.
+PROGRAM_EXAMPLE = """\
+# put cup in sink
+[Walk] <cup> (8)
+assert close to <cup> (8) else: [Walk] <cup> (8)
+[Grab] <cup> (8)
+[Walk] <sink> (4)
+assert close to <sink> (4) else: [Walk] <sink> (4)
+[PutIn] <cup> (8) <sink> (4)"""
+
+
+def program_prompt(goal: str, observation: str, history: Sequence[str]) -> tuple[Message, ...]:
+    """ProgPrompt (Singh et al. 2023): a program-style plan, one comment per part of the goal, assertions before acting."""
+    user = (f"Goal: {goal}\n"
+            f"Observation:\n{observation}\n"
+            f"Actions so far:\n{_history_block(history)}\n"
+            f"{SCRIPT_PLAN_RULES}\n"
+            "Write the plan as a program: a comment line '# ...' for each part of the goal, script lines, and "
+            "before an action an assertion 'assert close to <class> (id) else: <recovery script line>'. "
+            f"An example program for 'put the cup in the sink':\n{PROGRAM_EXAMPLE}")
+    return chat(ACTOR_SYSTEM, user)
+
+
+def program_replan_prompt(goal: str, observation: str, history: Sequence[str], remaining: Sequence[str],
+                          failure: str) -> tuple[Message, ...]:
+    """ProgPrompt local replanning: rewrite the program from the failure point; the remaining parts are kept."""
+    user = (f"Goal: {goal}\n"
+            f"Observation:\n{observation}\n"
+            f"Actions so far:\n{_history_block(history)}\n"
+            f"Stopped at: {failure}\n"
+            f"Remaining program:\n" + "\n".join(remaining) + "\n"
+            f"{SCRIPT_PLAN_RULES}\n"
+            "Continue the program from this point: write the remaining parts again, each '# ...' comment "
+            "followed by its script lines and assertions.")
+    return chat(ACTOR_SYSTEM, user)

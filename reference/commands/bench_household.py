@@ -1,0 +1,220 @@
+"""`lhref bench table1 | table2 | brittleness | scaling`: every household method under one world, LLM and budget.
+
+Jobs (method, split, difficulty, task index, seed) are listed in a fixed order, cut into contiguous
+chunks for `--workers` processes and reassembled in order, so the figures do not depend on the
+worker count or PYTHONHASHSEED (wall times aside). Budgets: `reference.baselines.episode`.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+from reference import metrics
+
+TABLE1_METHODS = ("tta", "cot", "progprompt", "llm_mcts")
+TABLE1_SPLITS = (("base", "simple"), ("base", "hard"), ("novel_scene", "simple"), ("novel_scene", "hard"),
+                 ("novel_object", "simple"), ("novel_object", "hard"), ("novel_task", "simple"),
+                 ("novel_task", "hard"), ("novel_composition", "hard"))
+TABLE2_METHODS = ("tta", "global_astar", "max", "freq", "g_only", "h_only")
+SCALING_METHODS = ("tta", "cot", "progprompt", "llm_mcts", "global_astar")
+
+
+def register(sub) -> None:
+    """No top-level command; this module only adds benchmarks."""
+
+
+def _common(parser, seeds: int = 3) -> None:
+    parser.add_argument("--seeds", type=int, default=seeds, help=f"episode seeds 0..N-1 (default {seeds})")
+    parser.add_argument("--limit", type=int, default=None, help="first N tasks of each split (quick runs)")
+    parser.add_argument("--workers", type=int, default=1, help="worker processes (results do not depend on it)")
+    parser.add_argument("--json", action="store_true", help='print {"rows": [...]}')
+
+
+def register_bench(bench) -> None:
+    p = bench.add_parser("table1", help="TTA* Table I: tta, cot, progprompt, llm_mcts on every split")
+    _common(p)
+    p.set_defaults(handler=_table1)
+    p = bench.add_parser("table2", help="TTA* Table II: the ablations on hard Base")
+    _common(p)
+    p.set_defaults(handler=_table2)
+    p = bench.add_parser("brittleness", help="TTA* Fig. 3 / Eq. 10 per method, with a PNG bar chart")
+    _common(p)
+    p.add_argument("--png", default="brittleness.png", help="where to write the chart (default brittleness.png)")
+    p.set_defaults(handler=_brittleness)
+    p = bench.add_parser("calibration", help="the stub's calibration run: CoT on the Base split (docs/llm-stub.md)")
+    _common(p, seeds=1)
+    p.set_defaults(handler=_calibration)
+    p = bench.add_parser("scaling", help="goals 1..6: success, LLM calls, expansions, wall time; PNG line plot")
+    _common(p, seeds=1)
+    p.add_argument("--png", default="scaling.png", help="where to write the plot (default scaling.png)")
+    p.set_defaults(handler=_scaling)
+
+
+def _check(args) -> None:
+    from reference.commands import CommandError
+
+    if args.seeds < 1:
+        raise CommandError("--seeds must be at least 1")
+    if args.limit is not None and args.limit < 1:
+        raise CommandError("--limit must be at least 1")
+    if args.workers < 1:
+        raise CommandError("--workers must be at least 1")
+
+
+def _job(job: tuple) -> dict:
+    from reference.harness import household
+    from reference.harness.bench_runner import run_episode
+
+    method, split, difficulty, index, seed = job
+    start = time.perf_counter()
+    out = run_episode(method, household.task(split, difficulty, index), seed)
+    return {**out, "wall_s": time.perf_counter() - start}
+
+
+def _chunk(jobs: list[tuple]) -> list[dict]:
+    return [_job(j) for j in jobs]
+
+
+def run_jobs(jobs: list[tuple], workers: int) -> list[dict]:
+    """Results in job order; contiguous chunks per worker, reassembled in order."""
+    if workers == 1:
+        out = []
+        for i, job in enumerate(jobs):
+            out.append(_job(job))
+            print(f"episode {i + 1}/{len(jobs)}", file=sys.stderr, end="\r")
+        print(file=sys.stderr)
+        return out
+    import multiprocessing
+
+    size = max(1, math.ceil(len(jobs) / (workers * 8)))
+    chunks = [jobs[i:i + size] for i in range(0, len(jobs), size)]
+    out: list[dict] = []
+    with multiprocessing.get_context("spawn").Pool(workers) as pool:
+        for done, part in enumerate(pool.imap(_chunk, chunks)):  # imap keeps the chunks' order
+            out += part
+            print(f"chunk {done + 1}/{len(chunks)}", file=sys.stderr, end="\r")
+    print(file=sys.stderr)
+    return out
+
+
+def _jobs(methods, splits, seeds: int, limit: int | None) -> list[tuple]:
+    from reference.harness import household
+
+    jobs = []
+    for method in methods:
+        for split, difficulty in splits:
+            count = len(household.tasks(split, difficulty))
+            for index in range(min(count, limit) if limit else count):
+                jobs += [(method, split, difficulty, index, seed) for seed in range(seeds)]
+    return jobs
+
+
+def rows(jobs: list[tuple], results: list[dict], seeds: int) -> list[dict]:
+    """One row per (method, split, difficulty): SR / GCR / Exec in % as mean and std over seeds, costs per task."""
+    groups: dict[tuple, list[tuple]] = {}
+    for job, result in zip(jobs, results):
+        groups.setdefault(job[:3], []).append((job[4], result))
+    out = []
+    for (method, split, difficulty), items in groups.items():
+        row = {"method": method, "split": split, "difficulty": difficulty, "tasks": len(items) // seeds}
+        for name, key in (("sr", "success"), ("gcr", "gcr"), ("exec", "exec")):
+            per_seed = [100.0 * metrics.mean([float(r[key]) for s, r in items if s == seed]) for seed in range(seeds)]
+            row[name], row[name + "_std"] = round(metrics.mean(per_seed), 2), round(metrics.std(per_seed), 2)
+        for key in ("llm_calls", "prompt_chars", "expansions", "tried"):
+            row[key] = round(metrics.mean([float(r[key]) for _, r in items]), 2)
+        row["wall_s"] = round(metrics.mean([r["wall_s"] for _, r in items]), 4)
+        out.append(row)
+    return out
+
+
+def _print(table: list[dict], as_json: bool, extra: dict | None = None) -> None:
+    if as_json:
+        print(json.dumps({"rows": table, **(extra or {})}, sort_keys=True))
+        return
+    print(f"{'method':13} {'split':18} {'diff':8} {'SR':>14} {'GCR':>14} {'Exec':>14} {'calls':>7} {'chars':>9} {'exp':>6}")
+    for r in table:
+        cell = lambda k: f"{r[k]:6.2f} ±{r[k + '_std']:5.2f}"  # noqa: E731
+        print(f"{r['method']:13} {r['split']:18} {r['difficulty']:8} {cell('sr'):>14} {cell('gcr'):>14} "
+              f"{cell('exec'):>14} {r['llm_calls']:7.1f} {r['prompt_chars']:9.0f} {r['expansions']:6.1f}")
+
+
+def _run(args, methods, splits) -> list[dict]:
+    _check(args)
+    jobs = _jobs(methods, splits, args.seeds, args.limit)
+    return rows(jobs, run_jobs(jobs, args.workers), args.seeds)
+
+
+def _table1(args) -> int:
+    _print(_run(args, TABLE1_METHODS, TABLE1_SPLITS), args.json)
+    return 0
+
+
+def _table2(args) -> int:
+    _print(_run(args, TABLE2_METHODS, (("base", "hard"),)), args.json)
+    return 0
+
+
+def _calibration(args) -> int:
+    _print(_run(args, ("cot",), (("base", "simple"), ("base", "hard"))), args.json)
+    return 0
+
+
+def brittleness(table: list[dict]) -> dict[str, float | None]:
+    """Eq. 10 per method: SR_1 = Base simple, SR_i = Base hard."""
+    sr = {(r["method"], r["difficulty"]): r["sr"] for r in table}
+    out = {}
+    for method in dict.fromkeys(r["method"] for r in table):
+        value = metrics.brittleness(sr[(method, "simple")], sr[(method, "hard")])
+        out[method] = None if math.isnan(value) else round(value, 2)
+    return out
+
+
+def _brittleness(args) -> int:
+    from reference.harness.charts import bar_chart
+
+    table = _run(args, TABLE1_METHODS, (("base", "simple"), ("base", "hard")))
+    values = brittleness(table)
+    Path(args.png).write_bytes(bar_chart([(m, v or 0.0) for m, v in values.items()]))
+    if args.json:
+        print(json.dumps({"rows": table, "brittleness": values, "png": args.png}, sort_keys=True))
+    else:
+        _print(table, False)
+        for method, value in values.items():
+            print(f"brittleness {method:12} {'undefined' if value is None else f'{value:.2f}%'}")
+        print(f"chart: {args.png}")
+    return 0
+
+
+def slope(xs: list[float], ys: list[float]) -> float:
+    """Least-squares slope of ys on xs (growth per added goal)."""
+    mx, my = metrics.mean(xs), metrics.mean(ys)
+    den = math.fsum((x - mx) ** 2 for x in xs)
+    return math.fsum((x - mx) * (y - my) for x, y in zip(xs, ys)) / den if den else 0.0
+
+
+def _scaling(args) -> int:
+    from reference.harness.charts import line_chart
+
+    splits = tuple(("scaling", f"goals_{g}") for g in range(1, 7))
+    table = _run(args, SCALING_METHODS, splits)
+    fits = {}
+    for method in SCALING_METHODS:
+        mine = [r for r in table if r["method"] == method]
+        goals = [float(r["difficulty"].split("_")[1]) for r in mine]
+        fits[method] = {k: round(slope(goals, [r[k] for r in mine]), 3) for k in ("sr", "llm_calls", "expansions",
+                                                                                   "wall_s")}
+    series = [(m, [r["llm_calls"] for r in table if r["method"] == m]) for m in SCALING_METHODS]
+    Path(args.png).write_bytes(line_chart(series))
+    if args.json:
+        print(json.dumps({"rows": table, "slope_per_goal": fits, "png": args.png}, sort_keys=True))
+    else:
+        _print(table, False)
+        for method, fit in fits.items():
+            print(f"slope per added goal {method:12} SR {fit['sr']:+.2f} pts, LLM calls {fit['llm_calls']:+.1f}, "
+                  f"expansions {fit['expansions']:+.1f}, wall {fit['wall_s']:+.4f} s")
+        print(f"plot (LLM calls per task vs goals): {args.png}")
+    return 0

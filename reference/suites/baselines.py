@@ -1,0 +1,71 @@
+"""Golden suites baselines.cot, baselines.progprompt, baselines.llm_mcts: whole baseline episodes (TTA* Sec. IV-B).
+
+Each input carries the goal, the seed, the method's configuration, the per-task budget, and the
+LLM and world transcripts (`reference.harness.transcripts`) recorded from the household world
+with the scripted LLM, so a port replays an episode without our stub or world. Fields:
+fixtures/golden/README.md ("Baselines of TTA* Table I").
+"""
+
+from __future__ import annotations
+
+from reference.baselines.cot import CoTConfig, run_cot
+from reference.baselines.episode import Budget
+from reference.baselines.llm_mcts import MCTSConfig, run_llm_mcts
+from reference.baselines.progprompt import ProgPromptConfig, run_progprompt
+from reference.golden import Case, Suite
+from reference.harness.transcripts import TranscriptError, TranscriptWorld, transcript_llm
+from reference.llm import LLMError
+
+TOLERANCE = {"abs": 1e-9}
+METHODS = {
+    "cot": (run_cot, CoTConfig, ("Wei et al. 2022; TTA* Sec. IV-B",
+                                 "When execution fails, CoT regenerates the full plan")),
+    "progprompt": (run_progprompt, ProgPromptConfig, ("Singh et al. 2023; TTA* Sec. IV-B",
+                                                      "ProgPrompt replans from the failure point.")),
+    "llm_mcts": (run_llm_mcts, MCTSConfig, ("Zhao et al. 2023; TTA* Sec. IV-B",
+                                            "LLM-MCTS, a tree-search-based method, also performs holistic replanning.")),
+}
+EXPECTED = ("success", "gcr", "exec", "actions", "tried", "valid", "llm_calls", "expansions", "reason", "trace",
+            "final_state")
+TASKS = [("base", "simple", 0), ("base", "simple", 7), ("base", "hard", 1), ("base", "hard", 20),
+         ("novel_object", "simple", 2), ("novel_scene", "hard", 3), ("novel_task", "hard", 0),
+         ("novel_composition", "hard", 1)]
+
+
+def runner(method: str):
+    run, config_type, _ = METHODS[method]
+
+    def run_case(data: dict) -> dict:
+        try:
+            config, budget = config_type(**data["config"]), Budget(**data["budget"])
+        except (KeyError, TypeError) as exc:
+            raise TranscriptError(f"config or budget: malformed ({exc})") from None
+        result = run(data["goal"], TranscriptWorld(data["world"]), 0, transcript_llm(data["llm"]), data["seed"],
+                     config, budget)
+        return {key: result[key] for key in EXPECTED}
+    return run_case
+
+
+def cases(method: str):
+    def make() -> list[Case]:
+        from llm_stub.household import ScriptedHouseholdLLM
+        from reference.harness import household
+        from reference.harness.transcripts import RecordingLLM, RecordingWorld
+
+        run, config_type, (ref, quote) = METHODS[method]
+        out = []
+        for split, difficulty, index in TASKS:
+            record = household.task(split, difficulty, index)
+            agent_world, start = household.agent_world(record)
+            world, llm = RecordingWorld(agent_world, start), RecordingLLM(ScriptedHouseholdLLM())
+            config, budget = config_type(), Budget()
+            run(record["goal_text"], world, start, llm, 0, config, budget)
+            data = {"goal": record["goal_text"], "seed": 0, "config": config.as_dict(), "budget": budget.as_dict(),
+                    "llm": llm.calls, "world": world.transcript}
+            out.append(Case(f"{split}-{difficulty}-{index:04d}", f"{method} on {record['id']}", ref, quote, data))
+        return out
+    return make
+
+
+ERRORS = (TranscriptError, LLMError, KeyError, TypeError)
+SUITES = [Suite(f"baselines.{m}", runner(m), cases(m), ERRORS, TOLERANCE) for m in METHODS]
