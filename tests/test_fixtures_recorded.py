@@ -66,3 +66,11 @@ def test_a_vector_whose_transcript_drifted_is_named(tmp_path, monkeypatch):
     monkeypatch.setattr(fixtures, "GOLDEN", tmp_path)
     problems = fixtures.verify_vector_transcripts((name,))
     assert any(f"{name}/{source.name} call 3" in p and "the response differs" in p for p in problems)
+
+
+def test_recording_a_parallel_benchmark_is_refused(tmp_path):
+    import subprocess
+    import sys
+    proc = subprocess.run([sys.executable, "-m", "reference", "bench", "table1", "--limit", "1", "--seeds", "1",
+                           "--workers", "2", "--record", str(tmp_path / "r.jsonl")], capture_output=True, text=True)
+    assert proc.returncode == 2 and "--record needs --workers 1" in proc.stderr

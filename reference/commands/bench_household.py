@@ -32,6 +32,8 @@ def _common(parser, seeds: int = 3) -> None:
     parser.add_argument("--limit", type=int, default=None, help="first N tasks of each split (quick runs)")
     parser.add_argument("--workers", type=int, default=1, help="worker processes (results do not depend on it)")
     parser.add_argument("--json", action="store_true", help='print {"rows": [...]}')
+    from reference.harness.llms import add_llm_arguments
+    add_llm_arguments(parser)
 
 
 def register_bench(bench) -> None:
@@ -63,28 +65,44 @@ def _check(args) -> None:
         raise CommandError("--limit must be at least 1")
     if args.workers < 1:
         raise CommandError("--workers must be at least 1")
+    if args.record and args.workers > 1:
+        raise CommandError("--record needs --workers 1 (one process appends the calls in job order)")
+    from llm_stub.household import ScriptedHouseholdLLM
+    from reference.harness.llms import make_llm
+    from reference.llm import LLMError
+    try:
+        make_llm(args.llm, args.model, None, ScriptedHouseholdLLM, args.api_key_env)  # a bad --llm: one line, now
+    except LLMError as exc:
+        raise CommandError(str(exc)) from None
 
 
-def _job(job: tuple) -> dict:
+def _job(job: tuple, llm_spec: tuple | None = None) -> dict:
+    from llm_stub.household import ScriptedHouseholdLLM
     from reference.harness import household
     from reference.harness.bench_runner import run_episode
+    from reference.harness.llms import make_llm
 
     method, split, difficulty, index, seed = job
+    factory = None
+    if llm_spec is not None:  # (--llm, --model, --record, --api-key-env)
+        spec, model, record, key_env = llm_spec
+        factory = lambda: make_llm(spec, model, record, ScriptedHouseholdLLM, key_env)  # noqa: E731
     start = time.perf_counter()
-    out = run_episode(method, household.task(split, difficulty, index), seed)
+    out = run_episode(method, household.task(split, difficulty, index), seed, llm_factory=factory)
     return {**out, "wall_s": time.perf_counter() - start}
 
 
-def _chunk(jobs: list[tuple]) -> list[dict]:
-    return [_job(j) for j in jobs]
+def _chunk(work: tuple[list[tuple], tuple | None]) -> list[dict]:
+    jobs, llm_spec = work
+    return [_job(j, llm_spec) for j in jobs]
 
 
-def run_jobs(jobs: list[tuple], workers: int) -> list[dict]:
+def run_jobs(jobs: list[tuple], workers: int, llm_spec: tuple | None = None) -> list[dict]:
     """Results in job order; contiguous chunks per worker, reassembled in order."""
     if workers == 1:
         out = []
         for i, job in enumerate(jobs):
-            out.append(_job(job))
+            out.append(_job(job, llm_spec))
             print(f"episode {i + 1}/{len(jobs)}", file=sys.stderr, end="\r")
         print(file=sys.stderr)
         return out
@@ -94,7 +112,7 @@ def run_jobs(jobs: list[tuple], workers: int) -> list[dict]:
     chunks = [jobs[i:i + size] for i in range(0, len(jobs), size)]
     out: list[dict] = []
     with multiprocessing.get_context("spawn").Pool(workers) as pool:
-        for done, part in enumerate(pool.imap(_chunk, chunks)):  # imap keeps the chunks' order
+        for done, part in enumerate(pool.imap(_chunk, [(c, llm_spec) for c in chunks])):  # imap keeps the order
             out += part
             print(f"chunk {done + 1}/{len(chunks)}", file=sys.stderr, end="\r")
     print(file=sys.stderr)
@@ -145,7 +163,8 @@ def _print(table: list[dict], as_json: bool, extra: dict | None = None) -> None:
 def _run(args, methods, splits) -> list[dict]:
     _check(args)
     jobs = _jobs(methods, splits, args.seeds, args.limit)
-    return rows(jobs, run_jobs(jobs, args.workers), args.seeds)
+    llm_spec = (args.llm, args.model, str(args.record) if args.record else None, args.api_key_env)
+    return rows(jobs, run_jobs(jobs, args.workers, llm_spec), args.seeds)
 
 
 def _table1(args) -> int:

@@ -25,7 +25,8 @@ from reference.commands import CommandError
 RECORDED = Path(__file__).resolve().parents[2] / "fixtures" / "recorded"
 GOLDEN = Path(__file__).resolve().parents[2] / "fixtures" / "golden"
 
-# name -> (scripted LLM, command); one per kind of run: the demo, TTA* episodes, DAHLIA runs, one seed of each table
+# name -> (scripted LLM, command); one per kind of run: the demo, TTA* episodes, DAHLIA runs, one seed of each
+# table (Tables I and II on the first tasks of each split: a whole split's calls would be hundreds of megabytes)
 RECORDINGS = {
     "demo": ("household", ["demo", "--json"]),
     "tta-base-hard-0003": ("household", ["tta", "--split", "base", "--difficulty", "hard", "--task", "3", "--json"]),
@@ -34,8 +35,11 @@ RECORDINGS = {
     "dahlia-A-seed1-full": ("tabletop", ["dahlia", "--task", "A", "--seed", "1", "--json"]),
     "dahlia-G3-seed2-planner-only": ("tabletop", ["dahlia", "--task", "G3", "--seed", "2", "--variant",
                                                   "planner-only", "--json"]),
+    "table1-one-seed": ("household", ["bench", "table1", "--seeds", "1", "--limit", "1", "--json"]),
+    "table2-one-seed": ("household", ["bench", "table2", "--seeds", "1", "--limit", "3", "--json"]),
     "table3-one-seed": ("tabletop", ["bench", "table3", "--seeds", "1", "--json"]),
     "table4-one-seed": ("tabletop", ["bench", "table4", "--seeds", "1", "--json"]),
+    "table5-one-seed": ("tabletop", ["bench", "table5", "--seeds", "1", "--json"]),
 }
 
 
@@ -62,8 +66,24 @@ def _run(argv: list[str]) -> tuple[int, str, str]:
     return status, out.getvalue(), err.getvalue()
 
 
+VOLATILE = ("wall_s",)  # timings: the only output fields that may differ between a run and its replay
+
+
 def _digest(text: str) -> str:
-    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+    """SHA-256 of a command's output; in JSON output the timing fields are left out first."""
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError:
+        return hashlib.sha256(text.encode("utf-8")).hexdigest()
+    return hashlib.sha256(json.dumps(_without_timings(data), sort_keys=True).encode("utf-8")).hexdigest()
+
+
+def _without_timings(value):
+    if isinstance(value, dict):
+        return {k: _without_timings(v) for k, v in value.items() if k not in VOLATILE}
+    if isinstance(value, list):
+        return [_without_timings(v) for v in value]
+    return value
 
 
 def _record(args) -> int:

@@ -34,6 +34,8 @@ def register_bench(bench_subparsers) -> None:
                     "scripted LLM, scored on the final state.")
     bench.add_argument("--seeds", type=int, default=50, help="seeds per subtask (default 50)")
     bench.add_argument("--tasks", default=",".join(CALVIN + FRANKA), help="comma-separated subtasks (default all)")
+    from reference.harness.llms import add_llm_arguments
+    add_llm_arguments(bench)
     bench.add_argument("--json", action="store_true", help='print {"calvin": {task: {"planner_only": sr, "full": sr}}, '
                                                            '"franka_kitchen": {...}}')
     bench.set_defaults(handler=_table5)
@@ -59,16 +61,17 @@ def _check_seeds(seeds: int) -> None:
         raise CommandError(f"--seeds must be at least 1, got {seeds}")
 
 
-def table5_rates(tasks, seeds: int, progress=None) -> dict:
+def table5_rates(tasks, seeds: int, progress=None, llm_factory=None) -> dict:
     """{"calvin": {task: {"planner_only": sr, "full": sr}}, "franka_kitchen": {...}} over seeds 0..seeds-1 (SR %)."""
     from reference.harness.kitchen import run_episode
     from reference.harness.tabletop import make_llm
+    llm_factory = llm_factory or (lambda: make_llm("scripted"))
     result: dict[str, dict] = {}
     for suite, names in SUITES.items():
         for task in (t for t in names if t in tasks):
             cell = {}
             for key, variant in VARIANTS.items():
-                wins = sum(run_episode(task, seed, variant, make_llm("scripted"))[1] for seed in range(seeds))
+                wins = sum(run_episode(task, seed, variant, llm_factory())[1] for seed in range(seeds))
                 cell[key] = round(100.0 * wins / seeds, 1)
                 if progress:
                     progress(f"{variant} {task}: {wins}/{seeds}")
@@ -79,11 +82,14 @@ def table5_rates(tasks, seeds: int, progress=None) -> dict:
 def _table5(args) -> int:
     _check_seeds(args.seeds)
     tasks = _tasks(args.tasks)
-    rates = table5_rates(tasks, args.seeds, lambda line: print(line, file=sys.stderr))
+    from reference.harness.tabletop import make_llm
+    make_llm(args.llm, args.model, None, args.api_key_env)  # a bad --llm: one line before anything runs
+    factory = lambda: make_llm(args.llm, args.model, args.record, args.api_key_env)  # noqa: E731
+    rates = table5_rates(tasks, args.seeds, lambda line: print(line, file=sys.stderr), factory)
     if args.json:
         print(json.dumps(rates, sort_keys=True))
         return 0
-    print(f"SR (%) over {args.seeds} seeds, scripted LLM; DAHLIA Table V in brackets")
+    print(f"SR (%) over {args.seeds} seeds, LLM {args.llm}; DAHLIA Table V in brackets")
     for suite, cells in rates.items():
         print(f"{'CALVIN' if suite == 'calvin' else 'Franka Kitchen':18s}{'planner-only':>16s}{'full':>12s}")
         for task, cell in cells.items():

@@ -69,13 +69,16 @@ def _evaluation(method: str, index, seed: int):
             "g_only": lambda: PastCostOnly(index), "h_only": lambda: FutureCostOnly(index)}[method]()
 
 
-def run_episode(method: str, record: dict, seed: int, budget: Budget = BUDGET) -> dict:
-    """One episode; returns success, gcr, exec, llm_calls, prompt_chars, expansions, tried, reason."""
+def run_episode(method: str, record: dict, seed: int, budget: Budget = BUDGET, llm_factory=None) -> dict:
+    """One episode; returns success, gcr, exec, llm_calls, prompt_chars, expansions, tried, reason.
+
+    ``llm_factory`` makes the (metered) LLM of the episode; the default is the scripted household LLM.
+    """
     from llm_stub.household import ScriptedHouseholdLLM
     from reference.harness import household
 
     world, start = household.agent_world(record)
-    llm = MeteredLLM(ScriptedHouseholdLLM())
+    llm = llm_factory() if llm_factory else MeteredLLM(ScriptedHouseholdLLM())
     goal = record["goal_text"]
     if method in TTA_METHODS:
         from reference.tta import run_tta
