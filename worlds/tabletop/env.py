@@ -11,26 +11,20 @@ import copy
 
 from . import camera
 from .api import TabletopAPI
+from .episode_env import EpisodeEnv
 from .errors import TabletopError
-from .tasks import TASK_NAMES, TASKS, Episode, Score
+from .tasks import TASK_NAMES, TASKS, Score
 from .world import World
 
 
-class TabletopEnv:
+class TabletopEnv(EpisodeEnv):
     """One episode at a time; every reset builds a fresh world and physics space."""
-
-    def __init__(self) -> None:
-        self._world: World | None = None
-        self._episode: Episode | None = None
-        self._initial: dict | None = None
-        self._api: TabletopAPI | None = None
 
     def reset(self, task: str, seed: int) -> TabletopAPI:
         """Generate task `task` (A-J, G1-G10) for `seed` and return the plan-facing API."""
         if not isinstance(task, str) or task not in TASKS:
             raise TabletopError(f"unknown task {task!r}; expected one of {', '.join(TASK_NAMES)}")
-        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-            raise TabletopError(f"seed must be a non-negative integer, got {seed!r}")
+        self.check_seed(seed)
         episode = TASKS[task].generate(seed)
         self._episode = episode
         self._world = World([copy.deepcopy(o) for o in episode.objects], seed)
@@ -43,41 +37,14 @@ class TabletopEnv:
         """The ground-truth world (for the harness, tests and tools; never for a plan)."""
         return self._ready()[0]
 
-    @property
-    def api(self) -> TabletopAPI:
-        return self._ready()[1]
-
-    @property
-    def episode(self) -> Episode:
-        self._ready()
-        return self._episode
-
-    @property
-    def instruction(self) -> str:
-        return self.episode.instruction
-
     def scene(self) -> dict:
         """What the camera sees now (plain data)."""
         return camera.observe(self._ready()[0])
-
-    def state(self) -> dict:
-        """Ground truth, hidden objects included (plain data)."""
-        return self._ready()[0].state()
-
-    def initial_state(self) -> dict:
-        self._ready()
-        return copy.deepcopy(self._initial)
-
-    def state_hash(self) -> str:
-        return self._ready()[0].state_hash()
 
     def score(self) -> Score:
         """Every goal of the task scored on the current state."""
         world, _ = self._ready()
         return TASKS[self._episode.task].check(self._initial, world.state(), self._episode.params)
-
-    def success(self) -> bool:
-        return self.score().success
 
     def run_oracle(self) -> None:
         """Let the task's scripted oracle solve the episode through the API."""
@@ -89,7 +56,3 @@ class TabletopEnv:
         from .render import render_png
         return render_png(self._ready()[0])
 
-    def _ready(self) -> tuple[World, TabletopAPI]:
-        if self._world is None or self._api is None:
-            raise TabletopError("no episode: call reset(task, seed) first")
-        return self._world, self._api

@@ -11,55 +11,36 @@ from __future__ import annotations
 import copy
 
 from . import camera
+from .episode_env import EpisodeEnv
 from .errors import TabletopError
 from .kitchen import KitchenWorld
 from .kitchen_api import KitchenAPI
-from .kitchen_tasks import KITCHEN_TASK_NAMES, KitchenEpisode, check, generate, oracle
+from .kitchen_tasks import KITCHEN_TASK_NAMES, check, generate, oracle
 from .tasks.base import Score
 from .world import World
 
 
-class KitchenEnv:
+class KitchenEnv(EpisodeEnv):
     """One kitchen episode at a time; every reset builds a fresh world."""
-
-    def __init__(self) -> None:
-        self._kitchen: KitchenWorld | None = None
-        self._episode: KitchenEpisode | None = None
-        self._initial: dict | None = None
-        self._api: KitchenAPI | None = None
 
     def reset(self, task: str, seed: int) -> KitchenAPI:
         """Generate subtask `task` (one of KITCHEN_TASK_NAMES) for `seed` and return the plan-facing API."""
         if not isinstance(task, str) or task not in KITCHEN_TASK_NAMES:
             raise TabletopError(f"unknown kitchen task {task!r}; expected one of {', '.join(KITCHEN_TASK_NAMES)}")
-        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-            raise TabletopError(f"seed must be a non-negative integer, got {seed!r}")
+        self.check_seed(seed)
         episode = generate(task, seed)
         world = World([copy.deepcopy(o) for o in episode.objects], seed)
-        self._kitchen = KitchenWorld(world, [copy.deepcopy(f) for f in episode.fixtures], copy.deepcopy(episode.kettle),
+        self._world = KitchenWorld(world, [copy.deepcopy(f) for f in episode.fixtures], copy.deepcopy(episode.kettle),
                                      task)
         self._episode = episode
-        self._initial = self._kitchen.state()
-        self._api = KitchenAPI(self._kitchen)
+        self._initial = self._world.state()
+        self._api = KitchenAPI(self._world)
         return self._api
 
     @property
     def kitchen(self) -> KitchenWorld:
         """The ground truth (for the harness, tests and tools; never for a plan)."""
         return self._ready()[0]
-
-    @property
-    def api(self) -> KitchenAPI:
-        return self._ready()[1]
-
-    @property
-    def episode(self) -> KitchenEpisode:
-        self._ready()
-        return self._episode
-
-    @property
-    def instruction(self) -> str:
-        return self.episode.instruction
 
     def scene(self) -> dict:
         kitchen, _ = self._ready()
@@ -70,22 +51,9 @@ class KitchenEnv:
             rec["held"] = kitchen.held is not None and kitchen.held[0] == oid
         return {"objects": view["objects"] + kitchen.observe()}
 
-    def state(self) -> dict:
-        return self._ready()[0].state()
-
-    def initial_state(self) -> dict:
-        self._ready()
-        return copy.deepcopy(self._initial)
-
-    def state_hash(self) -> str:
-        return self._ready()[0].state_hash()
-
     def score(self) -> Score:
         kitchen, _ = self._ready()
         return check(self._episode.task, self._initial, kitchen.state(), self._episode.params)
-
-    def success(self) -> bool:
-        return self.score().success
 
     def run_oracle(self) -> None:
         _, api = self._ready()
@@ -95,8 +63,3 @@ class KitchenEnv:
         """A top-down PNG of the blocks, the fixtures at their joint positions and the kettle."""
         from .kitchen_render import render_kitchen_png
         return render_kitchen_png(self._ready()[0])
-
-    def _ready(self) -> tuple[KitchenWorld, KitchenAPI]:
-        if self._kitchen is None or self._api is None:
-            raise TabletopError("no episode: call reset(task, seed) first")
-        return self._kitchen, self._api
