@@ -49,19 +49,18 @@ def _tta(args) -> int:
     from llm_stub.household import ScriptedHouseholdLLM
     from reference.harness.llms import build_llm
 
-    calls: list[dict] = []
+    from reference.harness.transcripts import RecordingLLM
+
     try:
-        llm = build_llm(args, ScriptedHouseholdLLM)
-        if args.trace:
-            llm = _Tracing(llm, calls)
+        metered = build_llm(args, ScriptedHouseholdLLM)
+        llm = RecordingLLM(metered) if args.trace else metered
         record, result = run_episode(args.split, args.difficulty, args.task, args.seed, llm, args.embedding)
     except LLMError as exc:
         raise CommandError(str(exc)) from None
-    metered = llm.inner if isinstance(llm, _Tracing) else llm
     summary = {"task": record["id"], "goal": record["goal_text"], **result.summary(),
                "llm_calls": metered.calls, "prompt_chars": metered.prompt_chars}
     if args.trace:
-        trace = {**summary, "llm": calls,
+        trace = {**summary, "llm": llm.calls,
                  "search": [{"id": r.node_id, "subtask": r.subtask, "expansions": r.expansions, "tries": r.tries}
                             for r in result.runs]}
         args.trace.write_text(json.dumps(trace, indent=1, sort_keys=True) + "\n", encoding="utf-8")
@@ -98,16 +97,3 @@ def describe(summary: dict, result) -> str:
     lines.append(f"SR {int(summary['success'])}  GCR {summary['gcr']:.2f}  Exec {summary['exec']:.2f}  "
                  f"LLM calls {summary['llm_calls']}  prompt chars {summary['prompt_chars']}")
     return "\n".join(lines)
-
-
-class _Tracing:
-    """Keeps every request and response for --trace."""
-
-    def __init__(self, inner, calls: list[dict]) -> None:
-        self.inner, self.calls = inner, calls
-
-    def complete(self, request):
-        response = self.inner.complete(request)
-        self.calls.append({"request": request.to_json(), "response": {"texts": list(response.texts)}})
-        return response
-

@@ -69,11 +69,16 @@ def agent_world(record: dict) -> tuple[AgentWorld, object]:
     return AgentWorld(world), world.reset()
 
 
+def _observations(record: dict) -> list[str]:
+    """The observation before each action of an expert trajectory, and after its last."""
+    return [record["initial_observation"]] + [s["observation"] for s in record["steps"]]
+
+
 def expert_segments(records: list[dict]) -> list[ExpertSegment]:
     """D_expert as per-subtask segments with the observation before each action (docs/spec-notes.md C1)."""
     out = []
     for record in records:
-        observations = [record["initial_observation"]] + [s["observation"] for s in record["steps"]]
+        observations = _observations(record)
         actions = [s["action"] for s in record["steps"]]
         for seg in record["segments"]:
             start, end = seg["start"], seg["end"]
@@ -102,8 +107,7 @@ def expert_index(embedding: str = "hashgram-v1") -> ExpertIndex:
 def whole_trajectories(records: list[dict]) -> list[ExpertSegment]:
     """D_expert unsegmented, for the global search: each trajectory one segment whose goal is the task's goal text."""
     return [ExpertSegment(r["goal_text"], r["goal_text"], tuple(s["action"] for s in r["steps"]),
-                          tuple([r["initial_observation"]] + [s["observation"] for s in r["steps"]]))
-            for r in records]
+                          tuple(_observations(r))) for r in records]
 
 
 @lru_cache(maxsize=1)

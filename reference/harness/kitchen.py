@@ -11,14 +11,14 @@ from pathlib import Path
 
 from reference import dahlia
 from reference.commands import CommandError
-from reference.harness.tabletop import FRAME_DOC, TabletopWorld, api_callables
+from reference.harness import tabletop
+from reference.harness.tabletop import TabletopWorld
 
 ACTIONS = frozenset({"put_first_on_second", "slide_obj", "rotate_obj", "press_obj", "lift_obj"})
 
 
 def plan_interface(api) -> dahlia.PlanInterface:
-    from worlds.tabletop.errors import TabletopError
-    return dahlia.PlanInterface(api_callables(api), ACTIONS, (TabletopError,), FRAME_DOC)
+    return tabletop.plan_interface(api, ACTIONS)
 
 
 def kitchen_env(task: str, seed: int):

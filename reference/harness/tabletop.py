@@ -54,9 +54,9 @@ def api_callables(api) -> dict:
             and callable(getattr(api, name))}
 
 
-def plan_interface(api) -> dahlia.PlanInterface:
+def plan_interface(api, actions: frozenset[str] = ACTIONS) -> dahlia.PlanInterface:
     from worlds.tabletop.errors import TabletopError
-    return dahlia.PlanInterface(api_callables(api), ACTIONS, (TabletopError,), FRAME_DOC)
+    return dahlia.PlanInterface(api_callables(api), actions, (TabletopError,), FRAME_DOC)
 
 
 def tabletop_env(task: str, seed: int):
