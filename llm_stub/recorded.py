@@ -41,8 +41,9 @@ def parse_records(lines: Iterable[str], source: str) -> list[tuple[LLMRequest, L
                 raise ValueError(f"response.texts must be {request.n} strings")
             if data.get("key") != request.key():
                 raise ValueError("key does not match the request (edited by hand?)")
-        except (ValueError, KeyError, TypeError, AttributeError) as exc:
-            reason = f"missing field {exc}" if isinstance(exc, KeyError) else str(exc)
+        except (ValueError, KeyError, TypeError, AttributeError, RecursionError) as exc:
+            reason = (f"missing field {exc}" if isinstance(exc, KeyError) else
+                      "nested too deeply" if isinstance(exc, RecursionError) else str(exc))
             raise LLMError(f"{source} line {number}: not a recording line: {reason}") from None
         records.append((request, LLMResponse(tuple(texts))))
     return records
@@ -51,9 +52,14 @@ def parse_records(lines: Iterable[str], source: str) -> list[tuple[LLMRequest, L
 def load_records(path: Path) -> list[tuple[LLMRequest, LLMResponse]]:
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        data = path.read_bytes()
     except OSError as exc:
         raise LLMError(f"cannot read recording {path}: {exc.strerror or exc}") from None
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        raise LLMError(f"{path} line {line}: not UTF-8 text (byte 0x{data[exc.start]:02x} at offset {exc.start})") from None
     return parse_records(text.splitlines(), str(path))
 
 

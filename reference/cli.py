@@ -9,14 +9,17 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import pkgutil
 import sys
 
 import reference
 from reference import commands
 from reference.commands import CommandError
+from reference.harness import files
 
 EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130
 
 
 def _command_modules():
@@ -45,20 +48,61 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+_depth = 0  # main() nested inside main() (fixtures record/verify run commands in process)
+
+
 def main(argv: list[str] | None = None) -> int:
+    """Run one command; every failure ends as one `lhref: error:` line (exit 2), Ctrl-C as exit 130.
+
+    Staged writes (`reference.harness.files`) land only when the command succeeds. A nested call
+    passes Ctrl-C up instead of answering it, so the outer command stops at once.
+    """
+    global _depth
     parser = build_parser()
     args = parser.parse_args(argv)
+    _depth += 1
     try:
-        return int(args.handler(args) or 0)
-    except CommandError as exc:
-        print(f"lhref: error: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        status = int(args.handler(args) or 0)
+        files.commit_staged()
+        return status
+    except KeyboardInterrupt:
+        files.discard_staged()
+        if _depth > 1:
+            raise
+        print("lhref: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
     except BrokenPipeError:  # the reader went away (`lhref ... | head`): nothing left to say
+        files.discard_staged()
         sys.stderr.close()
         return 0
-    except OSError as exc:
-        print(f"lhref: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "), file=sys.stderr)
+    except BaseException as exc:  # noqa: BLE001 - the one error path: a line, never a traceback
+        files.discard_staged()
+        if isinstance(exc, SystemExit):
+            raise
+        if os.environ.get("LHREF_DEBUG"):
+            raise
+        print(f"lhref: error: {error_line(exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
-        print("lhref: interrupted", file=sys.stderr)
-        return 130
+    finally:
+        _depth -= 1
+
+
+def error_line(exc: BaseException) -> str:
+    """One line for any failure; the known kinds are worded for a user, the rest named by type."""
+    from reference.llm import LLMError
+
+    if isinstance(exc, (CommandError, files.InputError)):
+        text = str(exc)
+    elif isinstance(exc, LLMError):
+        text = f"the LLM failed: {exc}"
+    elif isinstance(exc, OSError):
+        text = f"{exc.strerror or exc}: {exc.filename or ''}".rstrip(": ")
+    elif isinstance(exc, UnicodeDecodeError):
+        text = f"an input is not UTF-8 text ({exc.reason} at byte {exc.start})"
+    elif isinstance(exc, RecursionError):
+        text = "an input is nested too deeply"
+    elif isinstance(exc, MemoryError):
+        text = "an input is too large to hold in memory"
+    else:
+        text = f"internal error: {type(exc).__name__}: {exc} (LHREF_DEBUG=1 shows the traceback)"
+    return " ".join(text.split())  # exactly one line

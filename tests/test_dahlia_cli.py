@@ -53,7 +53,9 @@ def test_render_writes_before_and_after_pngs(tmp_path, capsys):
 def test_text_output_shows_plan_log_and_feedback(capsys):
     assert main(["dahlia", "--task", "A", "--seed", "2"]) == 0
     out = capsys.readouterr().out
-    assert "=== episode 1" in out and "put_first_on_second" in out and "--- reporter:" in out and "ground truth:" in out
+    assert "=== episode 1: code ran; reporter: task" in out and "ground truth: task" in out
+    action_lines = [line for line in out.splitlines() if line.startswith("    put_first_on_second(")]
+    assert action_lines and all(line.count("put_first_on_second(") == 1 for line in action_lines)  # one per line
 
 
 def test_same_output_under_any_hash_seed():

@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 
 from reference import examples
+from reference.harness import files
 from reference.task_tree import (
     Status,
     construct,
@@ -35,7 +36,10 @@ def register(sub) -> None:
     from reference.harness.llms import add_llm_arguments
     add_llm_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print the trace as one JSON object instead of text")
-    parser.add_argument("--dot", type=Path, metavar="FILE", help="also write the executed tree as Graphviz DOT")
+    parser.add_argument("--dot", type=Path, metavar="FILE",
+                        help="also write the executed tree as Graphviz DOT (default: none)")
+    from reference.commands.tta import add_svg_argument
+    add_svg_argument(parser)
     parser.set_defaults(handler=_demo)
 
 
@@ -45,25 +49,22 @@ def _demo(args) -> int:
 
 def _episode(args) -> int:
     from llm_stub.household import ScriptedHouseholdLLM
-    from reference.commands import CommandError
-    from reference.commands.tta import describe, run_episode
+    from reference.commands.tta import account, check_outputs, describe, run_episode, write_tree_svg
     from reference.harness.llms import build_llm
-    from reference.llm import LLMError
     from reference.tree_format import tree_from_json
 
-    try:
-        llm = build_llm(args, ScriptedHouseholdLLM)
-        record, result = run_episode(*DEMO_TASK, seed=0, llm=llm)
-    except LLMError as exc:
-        raise CommandError(str(exc)) from None
+    check_outputs(args)
+    llm = build_llm(args, ScriptedHouseholdLLM)
+    record, result = run_episode(*DEMO_TASK, seed=0, llm=llm)
     summary = {"task": record["id"], "goal": record["goal_text"], **result.summary(),
                "llm_calls": llm.calls, "prompt_chars": llm.prompt_chars}
-    story = recovery_story(result)
+    story = account(result, record)
     if args.dot:
         order = {v["id"]: i + 1 for i, v in enumerate(summary["visits"])}
         root = tree_from_json(summary["tree"])
-        args.dot.write_text(render_dot(root, lambda node_id, node: node.subtask if node_id not in order else
-                                       f"{order[node_id]}. {node.subtask}"), encoding="utf-8")
+        files.atomic_write_text(args.dot, render_dot(root, lambda node_id, node: _episode_label(node_id, node, order)))
+    if args.svg:
+        write_tree_svg(args.svg, summary, f"lhref demo: TTA* on {record['id']}: {record['goal_text']}")
     if args.json:
         print(json.dumps({**summary, "story": story}, sort_keys=True))
         return 0
@@ -73,26 +74,14 @@ def _episode(args) -> int:
     return 0
 
 
-def recovery_story(result) -> list[str]:
-    """What happened, in plain words, read off the trace."""
-    words = []
-    for failed, following in zip(result.runs, result.runs[1:]):
-        if failed.ok:
-            continue
-        words.append(f"The subtask {failed.subtask} failed: its A* search stopped ({failed.reason}) without reaching "
-                     f"the subtask's goal.")
-        if following.node_id.rpartition(".")[0] == failed.node_id.rpartition(".")[0]:
-            words.append(f"TTA* backtracked to the alternative branch {following.subtask} right beside it"
-                         + (", which succeeded." if following.ok else ", which failed too."))
-        else:
-            words.append(f"TTA* backtracked up the tree and continued with {following.subtask}.")
-    words.append("Subtasks completed before a backtrack were kept, not redone. " +
-                 ("The task was accomplished: every goal condition holds." if result.success else
-                  f"The task was not accomplished (goal conditions met: {result.gcr:.0%})."))
-    return words
+def _episode_label(node_id: str, node, order: dict) -> str:
+    text = "(root)" if node.subtask is None else f"[{node_id}] {node.subtask}"
+    return f"visit {order[node_id]}: {text}" if node_id in order else text
 
 
 def _fig2(args) -> int:
+    from reference.commands.tta import check_outputs
+    check_outputs(args)
     root = construct(examples.PLANS)  # Alg. 1
     constructed = tree_to_json(root)
     is_failure_prone = failure_prone_types(examples.FAILURE_PRONE_TYPES)
@@ -106,7 +95,14 @@ def _fig2(args) -> int:
     order = {id(node): (i + 1, ok) for i, (node, ok) in enumerate(zip(result.visits, result.outcomes))}
 
     if args.dot:
-        args.dot.write_text(render_dot(root, lambda node_id, node: _dot_label(node, order)), encoding="utf-8")
+        files.atomic_write_text(args.dot, render_dot(root, lambda node_id, node: _dot_label(node, order)))
+    if args.svg:
+        from reference.tree_svg import render_tree_svg
+        visits = {ids[id(node)]: (number, ok) for node_id, node in _walk(root) if id(node) in order
+                  for number, ok in [order[id(node)]]}
+        inserted = {id(node) for _, node in _walk(root)} - original
+        files.atomic_write_text(args.svg, render_tree_svg(root, f"TTA* Fig. 2: {examples.TASK}", visits,
+                                                          _paths_except(root, inserted)))
     if args.json:
         print(json.dumps({
             "task": examples.TASK, "plans": examples.PLANS, "constructed": constructed,
@@ -133,6 +129,18 @@ def _fig2(args) -> int:
         f" (the plate was on the {examples.PLATE_LOCATION}; completed subtasks were kept across backtracks)"
         if result.status is Status.SUCCESS else ""))
     return 0
+
+
+def _paths_except(root, excluded: set) -> set[tuple]:
+    """Subtask paths of the nodes not in ``excluded`` (ids of inserted nodes): the constructed tree's paths."""
+    from reference.tree_svg import subtask_paths
+    paths, stack = set(), [((), root)]
+    while stack:
+        path, node = stack.pop()
+        if id(node) not in excluded:
+            paths.add(path)
+        stack.extend((path + (child.subtask,), child) for child in node.children())
+    return paths or subtask_paths(root)
 
 
 def _walk(root):

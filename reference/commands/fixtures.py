@@ -18,9 +18,12 @@ import contextlib
 import hashlib
 import io
 import json
+import os
+import tempfile
 from pathlib import Path
 
 from reference.commands import CommandError
+from reference.harness import files
 
 RECORDED = Path(__file__).resolve().parents[2] / "fixtures" / "recorded"
 GOLDEN = Path(__file__).resolve().parents[2] / "fixtures" / "golden"
@@ -91,27 +94,53 @@ def _record(args) -> int:
         raise CommandError(f"unknown recording {args.only!r}; known: {', '.join(RECORDINGS)}")
     RECORDED.mkdir(parents=True, exist_ok=True)
     manifest = _manifest() if (RECORDED / "MANIFEST.json").exists() else {}
-    for name, (stub, argv) in RECORDINGS.items():
-        if args.only and name != args.only:
-            continue
-        path = RECORDED / f"{name}.jsonl"
-        path.unlink(missing_ok=True)
-        status, out, err = _run([*argv, "--record", str(path)])
-        if status != 0:
-            raise CommandError(f"{name}: the command failed: {err.strip()}")
-        manifest[name] = {"file": path.name, "stub": stub, "command": argv, "output_sha256": _digest(out)}
-        print(f"{name}: {len(path.read_text(encoding='utf-8').splitlines())} calls", flush=True)
-    text = json.dumps(dict(sorted(manifest.items())), indent=2, sort_keys=True) + "\n"
-    (RECORDED / "MANIFEST.json").write_text(text, encoding="utf-8")
+    fresh: dict[Path, Path] = {}  # final recording -> its new text, moved in only when every command succeeded
+    try:
+        for name, (stub, argv) in RECORDINGS.items():
+            if args.only and name != args.only:
+                continue
+            path = RECORDED / f"{name}.jsonl"
+            handle, temp = tempfile.mkstemp(dir=RECORDED, prefix=f".{path.name}.", suffix=".tmp")
+            os.close(handle)
+            fresh[path] = Path(temp)
+            status, out, err = _run([*argv, "--record", temp])
+            if status != 0:
+                raise CommandError(f"{name}: the command failed: {err.strip()}")
+            manifest[name] = {"file": path.name, "stub": stub, "command": argv, "output_sha256": _digest(out)}
+            print(f"{name}: {len(Path(temp).read_text(encoding='utf-8').splitlines())} calls", flush=True)
+        for path, temp in fresh.items():
+            os.replace(temp, path)
+        text = json.dumps(dict(sorted(manifest.items())), indent=2, sort_keys=True) + "\n"
+        files.atomic_write_text(RECORDED / "MANIFEST.json", text)
+    finally:
+        for temp in fresh.values():
+            temp.unlink(missing_ok=True)
     return 0
 
 
+MANIFEST_FIELDS = {"file": str, "stub": str, "command": list, "output_sha256": str}
+
+
 def _manifest() -> dict:
+    """MANIFEST.json, checked: an object of name -> {file, stub, command, output_sha256}."""
     path = RECORDED / "MANIFEST.json"
     try:
-        return json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, json.JSONDecodeError) as exc:
-        raise CommandError(f"{path}: cannot read the manifest: {exc}") from None
+        data = files.load_json(path, "manifest")
+    except files.InputError as exc:
+        raise CommandError(f"cannot read the manifest: {exc}") from None
+    if not isinstance(data, dict):
+        raise CommandError(f"{path}: the manifest must be a JSON object of name -> entry, got {type(data).__name__}")
+    for name, entry in data.items():
+        if not isinstance(entry, dict):
+            raise CommandError(f"{path}: entry {name!r} must be an object")
+        for field, kind in MANIFEST_FIELDS.items():
+            if not isinstance(entry.get(field), kind):
+                raise CommandError(f"{path}: entry {name!r}: field {field!r} must be a {kind.__name__}")
+        if not all(isinstance(a, str) for a in entry["command"]):
+            raise CommandError(f"{path}: entry {name!r}: field 'command' must be a list of strings")
+        if Path(entry["file"]).name != entry["file"]:
+            raise CommandError(f"{path}: entry {name!r}: field 'file' must be a file name in {RECORDED.name}/")
+    return data
 
 
 def _stub(kind: str):

@@ -11,9 +11,11 @@ import sys
 from pathlib import Path
 
 from reference.commands import CommandError
+from reference.harness import files
 from worlds.household import GraphError, ScriptError, State
 from worlds.household.execute import run_lines
-from worlds.household.fixtures import check_all, default_root, known_split, load_expert, load_tasks, split_names, write_all
+from worlds.household.fixtures import (check_all, default_root, known_split, load_expert, load_tasks, split_names,
+                                       task_file, write_all)
 from worlds.household.generate import build_scene
 from worlds.household.oracle import OracleError, solve
 from worlds.household.script import parse_line, script_lines
@@ -33,6 +35,9 @@ def register(subparsers) -> None:
     run.add_argument("--jobs", help="JSON Lines file of {\"graph\": path, \"script\": path}; one result per line")
     run.add_argument("--char-id", type=int, default=None, help="acting character node id (default: class 'character')")
     run.add_argument("--keep-going", action="store_true", help="continue after a failing line (it changes nothing)")
+    run.add_argument("--summary", action="store_true",
+                     help="print a short account per script (each line ok or FAIL, with the reason) instead of "
+                          "JSON; the default when stdout is a terminal")
     run.set_defaults(handler=cmd_exec)
 
     stats = sub.add_parser("stats", help="split sizes, D_expert size and oracle success over every task",
@@ -73,10 +78,26 @@ def register_bench(bench_subparsers) -> None:
 
 def _read_json(path: str, what: str):
     try:
-        with open(path, encoding="utf-8") as handle:
-            return json.load(handle)
-    except json.JSONDecodeError as exc:
-        raise CommandError(f"{path}: {what} is not JSON: {exc.msg} at line {exc.lineno}") from exc
+        return files.load_json(path, what)
+    except files.InputError as exc:
+        raise CommandError(str(exc)) from None
+
+
+def _parse_script(script_path: str, state, graph_path: str) -> list:
+    text = files.read_text(script_path, "script")
+    lines = []
+    for number, raw in script_lines(text):
+        try:
+            line = parse_line(raw, number)
+        except ScriptError as exc:
+            raise CommandError(f"{script_path}: {exc}") from exc
+        except ValueError as exc:  # e.g. an id of thousands of digits: int() refuses it
+            raise CommandError(f"{script_path}: line {number}: unreadable node id ({str(exc)[:60]})") from None
+        for name, node_id in line.args:
+            if not state.has_node(node_id):
+                raise CommandError(f"{script_path}: line {number}: no node <{name}> ({node_id}) in {graph_path}")
+        lines.append(line)
+    return lines
 
 
 def _execute(graph_path: str, script_path: str, char_id, keep_going: bool) -> dict:
@@ -85,42 +106,51 @@ def _execute(graph_path: str, script_path: str, char_id, keep_going: bool) -> di
         state = State.from_dict(document, char_id)
     except GraphError as exc:
         raise CommandError(f"{graph_path}: {exc}") from exc
-    with open(script_path, encoding="utf-8") as handle:
-        text = handle.read()
-    lines = []
-    for number, raw in script_lines(text):
-        try:
-            line = parse_line(raw, number)
-        except ScriptError as exc:
-            raise CommandError(f"{script_path}: {exc}") from exc
-        for name, node_id in line.args:
-            if not state.has_node(node_id):
-                raise CommandError(f"{script_path}: line {number}: no node <{name}> ({node_id}) in {graph_path}")
-        lines.append(line)
+    except (TypeError, ValueError, KeyError, AttributeError) as exc:  # a graph of the wrong shape
+        raise CommandError(f"{graph_path}: not a scene graph ({type(exc).__name__}: {str(exc)[:80]})") from None
+    lines = _parse_script(script_path, state, graph_path)
     steps, final = run_lines(state, lines, keep_going)
     return {"steps": [{"line": s.line, "ok": s.ok, "reason": s.reason} for s in steps], "graph": final.to_dict()}
 
 
+def _read_jobs(path: str) -> list[tuple[str, str]]:
+    jobs = []
+    for number, job in files.json_lines(path, "jobs file"):
+        if not (isinstance(job, dict) and isinstance(job.get("graph"), str) and isinstance(job.get("script"), str)):
+            raise CommandError(f"{path}: line {number}: expected {{\"graph\": path, \"script\": path}} with two "
+                               "strings")
+        jobs.append((job["graph"], job["script"]))
+    return jobs
+
+
+def summary_lines(result: dict, script_path: str) -> list[str]:
+    """A short account of one execution for a person: each line's verdict, then where the character is."""
+    steps = result["steps"]
+    ok = sum(s["ok"] for s in steps)
+    lines = [f"{script_path}: {ok} of {len(steps)} script lines executed"]
+    for s in steps:
+        lines.append(f"  {'ok  ' if s['ok'] else 'FAIL'} {s['line']}" + ("" if s["ok"] else f"  ({s['reason']})"))
+    return lines
+
+
+def _emit(result: dict, script_path: str, summary: bool) -> None:
+    if summary:
+        print("\n".join(summary_lines(result, script_path)))
+    else:
+        print(json.dumps(result, separators=(",", ":")))
+
+
 def cmd_exec(args) -> int:
+    summary = args.summary or sys.stdout.isatty()
     if args.jobs:
         if args.graph or args.script:
             raise CommandError("give either --jobs or --graph and --script")
-        jobs = []
-        with open(args.jobs, encoding="utf-8") as handle:
-            for number, line in enumerate(handle, start=1):
-                if not line.strip():
-                    continue
-                try:
-                    job = json.loads(line)
-                    jobs.append((job["graph"], job["script"]))
-                except (json.JSONDecodeError, KeyError, TypeError) as exc:
-                    raise CommandError(f"{args.jobs}: line {number}: expected {{\"graph\": path, \"script\": path}}") from exc
-        for graph_path, script_path in jobs:
-            print(json.dumps(_execute(graph_path, script_path, args.char_id, args.keep_going), separators=(",", ":")))
+        for graph_path, script_path in _read_jobs(args.jobs):
+            _emit(_execute(graph_path, script_path, args.char_id, args.keep_going), script_path, summary)
         return 0
     if not (args.graph and args.script):
         raise CommandError("exec needs --graph and --script (or --jobs)")
-    print(json.dumps(_execute(args.graph, args.script, args.char_id, args.keep_going), separators=(",", ":")))
+    _emit(_execute(args.graph, args.script, args.char_id, args.keep_going), args.script, summary)
     return 0
 
 
@@ -131,13 +161,27 @@ def _load(split: str, difficulty: str, root):
         return load_tasks(split, difficulty, root)
     except FileNotFoundError as exc:
         raise CommandError(f"no task file for {split}/{difficulty} ({exc.filename}); run `lhref household fixtures`") from exc
+    except (ValueError, RecursionError) as exc:  # bad JSON or bytes that are not UTF-8
+        raise CommandError(f"{task_file(root, split, difficulty)}: not a task file ({type(exc).__name__}: "
+                           f"{str(exc)[:80]})") from None
+
+
+def _load_expert(root):
+    try:
+        return load_expert(root)
+    except FileNotFoundError as exc:
+        raise CommandError(f"no D_expert file ({exc.filename}); run `lhref household fixtures`") from exc
+    except (ValueError, RecursionError) as exc:
+        raise CommandError(f"{root}: D_expert is not readable ({type(exc).__name__}: {str(exc)[:80]})") from None
 
 
 def cmd_stats(args) -> int:
     root = Path(args.fixtures) if args.fixtures else default_root()
     sizes, success = {}, {}
+    loaded = {name: _load(*name, root) for name in split_names()}  # every file read before a line is printed
+    expert = len(_load_expert(root))
     for split, difficulty in split_names():
-        tasks = _load(split, difficulty, root)
+        tasks = loaded[(split, difficulty)]
         key = f"{split}/{difficulty}"
         sizes[key] = len(tasks)
         solved = 0
@@ -150,7 +194,6 @@ def cmd_stats(args) -> int:
                 pass
         success[key] = solved / len(tasks) if tasks else 0.0
         print(f"{key}: {len(tasks)} tasks, oracle {solved}/{len(tasks)}", file=sys.stderr)
-    expert = len(load_expert(root))
     result = {"splits": sizes, "expert_trajectories": expert, "oracle_success": success}
     if args.json:
         print(json.dumps(result, sort_keys=False))

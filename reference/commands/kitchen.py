@@ -7,11 +7,13 @@ and scores ground truth afterwards. `lhref bench table5` is in `table5.py`.
 
 from __future__ import annotations
 
+import contextlib
 import json
-from pathlib import Path
 
 from reference import dahlia
 from reference.commands import CommandError
+from reference.commands.dahlia import episode_account, plural
+from reference.harness import files
 
 
 def register(subparsers) -> None:
@@ -44,11 +46,13 @@ def _common(parser) -> None:
 
 def _scene(args) -> int:
     from reference.harness.kitchen import kitchen_env
+    if args.render:
+        files.check_output_path(args.render, "--render file")
     env = kitchen_env(args.task, args.seed)
     if args.after_oracle:
         env.run_oracle()
     if args.render:
-        Path(args.render).write_bytes(env.render_png())
+        files.atomic_write_bytes(args.render, env.render_png())
     data = {"task": args.task, "seed": args.seed, "instruction": env.instruction, "params": env.episode.params,
             "success": env.success(), "scene": env.scene()}
     if args.json:
@@ -68,13 +72,15 @@ def _run(args) -> int:
     if args.max_episodes < 1:
         raise CommandError(f"--max-episodes must be at least 1, got {args.max_episodes}")
     kitchen_env(args.task, args.seed)  # bad task / seed: one-line error before anything runs
-    render = Path(args.render) if args.render else None
-    if render is not None:
-        render.mkdir(parents=True, exist_ok=True)
+    if args.render:
+        files.check_output_dir(args.render, "--render folder")
     llm = make_llm(args.llm, args.model, args.record, args.api_key_env)
-    result, success, env = run_episode(args.task, args.seed, args.variant, llm,
-                                       dahlia.Config(max_episodes=args.max_episodes, seed=args.seed),
-                                       render_dir=render)
+    with contextlib.ExitStack() as stack:
+        render = stack.enter_context(files.StagedDir(args.render)) if args.render else None
+        result, success, env = run_episode(args.task, args.seed, args.variant, llm,
+                                           dahlia.Config(max_episodes=args.max_episodes, seed=args.seed),
+                                           render_dir=render)
+        llm.check()  # a dead server or a replay miss is an error, not a failed episode
     if args.json:
         print(json.dumps({"task": args.task, "seed": args.seed, "variant": args.variant,
                           "instruction": env.instruction, "success": success,
@@ -83,9 +89,7 @@ def _run(args) -> int:
         return 0
     print(f"{args.task} seed {args.seed} ({args.variant}): {env.instruction}")
     for i, e in enumerate(result.episodes, start=1):
-        print(f"\n=== episode {i}: {e.status}" + (f" ({e.error['type']}: {e.error['message']})" if e.error else ""))
-        print(e.code.rstrip())
-        for line in e.feedback:
-            print("    " + line)
-    print(f"\nground truth: {'success' if success else 'failure'}; {llm.calls} LLM calls")
+        print("\n" + "\n".join(episode_account(i, e)))
+    print(f"\nground truth: task {'done' if success else 'not done'} "
+          f"(the reporter said {'done' if result.reported_success else 'not done'}); {plural(llm.calls, 'LLM call')}")
     return 0

@@ -99,10 +99,10 @@ def _scene(args) -> int:
 
 
 def _render(args) -> int:
+    from reference.harness import files
+    files.check_output_path(args.out, "--out file")
     env = _episode(args)
-    data = env.render_png()
-    with open(args.out, "wb") as fh:
-        fh.write(data)
+    files.atomic_write_bytes(args.out, env.render_png())
     return 0
 
 

@@ -1,43 +1,125 @@
-"""Building the LLM a command asked for: ``--llm scripted | replay:FILE | openai:URL`` and ``--record FILE``."""
+"""Building the LLM a command asked for: ``--llm scripted | replay:FILE | openai:BASE_URL`` and ``--record FILE``.
+
+Every LLM a command builds is a `CheckedLLM`: it meters calls like `MeteredLLM` and remembers the
+first failure of the backend (a dead server, a replay miss, a malformed answer) even when the
+algorithm absorbed it (DAHLIA turns a failed planner call into an ``llm_error`` episode and a failed
+reporter call into "not complete"). The command calls `check()` after each run, so an
+infrastructure failure ends the command with one line instead of being reported as a score.
+"""
 
 from __future__ import annotations
 
+import os
+import time
 from pathlib import Path
+from urllib.parse import urlsplit
 
 from llm_stub.recorded import RecordingLLM, ReplayLLM
+from reference.harness import files, progress
 from reference.llm import LLMError, MeteredLLM
+
+DEFAULT_KEY_ENV = "OPENAI_API_KEY"
 
 
 def add_llm_arguments(parser) -> None:
     parser.add_argument("--llm", default="scripted", metavar="SPEC",
-                        help="scripted (default: the deterministic scripted LLM), replay:FILE (answer from a "
-                             "recording), or openai:BASE_URL (an OpenAI-compatible server)")
-    parser.add_argument("--model", default="", help="model name for --llm openai:...")
-    parser.add_argument("--api-key-env", default="OPENAI_API_KEY", metavar="VAR",
-                        help="environment variable holding the API key for --llm openai:... (never printed)")
-    parser.add_argument("--record", type=Path, metavar="FILE", help="append every LLM call to FILE (JSON Lines)")
+                        help="which LLM answers: 'scripted' (default: the deterministic scripted LLM), "
+                             "'replay:FILE' (answers from a recording made with --record; a request it does not "
+                             "hold is an error), or 'openai:BASE_URL' (an OpenAI-compatible server, e.g. "
+                             "openai:http://127.0.0.1:8080 for llama.cpp's llama-server, openai:http://127.0.0.1:"
+                             "8000/v1 for vLLM, openai:http://127.0.0.1:11434/v1 for Ollama; '/v1' is added "
+                             "when the URL has no path)")
+    parser.add_argument("--model", default="", help="model name sent to the server; required with --llm openai:..., "
+                                                    "refused otherwise (default: none)")
+    parser.add_argument("--api-key-env", default=None, metavar="VAR",
+                        help=f"environment variable holding the API key for --llm openai:... (default "
+                             f"{DEFAULT_KEY_ENV}; unset means no key, as local servers need; a VAR given here "
+                             "must be set); the key is sent only as the Authorization header, never printed")
+    parser.add_argument("--record", type=Path, metavar="FILE",
+                        help="append every LLM call to FILE (JSON Lines, replayable with --llm replay:FILE); the "
+                             "calls land in FILE only when the command succeeds (default: no recording)")
 
 
-def build_llm(args, scripted_factory) -> MeteredLLM:
+def build_llm(args, scripted_factory) -> CheckedLLM:
     """The LLM of ``args`` (see `add_llm_arguments`), wrapped for recording and metering; LLMError on a bad spec."""
     return make_llm(args.llm, args.model, args.record, scripted_factory, args.api_key_env)
 
 
+def openai_base_url(url: str) -> str:
+    """The base URL with ``/v1`` added when it has no path (``http://host:8080`` -> ``http://host:8080/v1``)."""
+    parts = urlsplit(url)
+    if parts.scheme not in ("http", "https") or not parts.netloc:
+        raise LLMError(f"--llm openai:BASE_URL needs an http:// or https:// URL such as http://127.0.0.1:8000/v1, "
+                       f"got {url!r}")
+    return url.rstrip("/") + "/v1" if parts.path.strip("/") == "" else url.rstrip("/")
+
+
 def make_llm(spec: str, model: str | None, record, scripted_factory,
-             api_key_env: str = "OPENAI_API_KEY") -> MeteredLLM:
+             api_key_env: str | None = None) -> CheckedLLM:
     """``scripted`` | ``replay:FILE`` | ``openai:BASE_URL`` (needs ``model``), optionally recorded to ``record``."""
+    openai = spec.startswith("openai:")
+    if model and not openai:
+        raise LLMError(f"--model {model!r} applies only to --llm openai:...; --llm {spec} has no model to choose")
+    if api_key_env is not None and not openai:
+        raise LLMError(f"--api-key-env applies only to --llm openai:...; --llm {spec} needs no key")
     if spec == "scripted":
         llm = scripted_factory()
     elif spec.startswith("replay:"):
         llm = ReplayLLM.from_file(Path(spec[len("replay:"):]))
-    elif spec.startswith("openai:"):
+    elif openai:
         from llm_stub.openai_compat import OpenAICompatLLM
 
         if not model:
             raise LLMError("--llm openai:... needs --model NAME")
-        llm = OpenAICompatLLM(spec[len("openai:"):], model, api_key_env=api_key_env)
+        if api_key_env is not None and api_key_env not in os.environ:
+            raise LLMError(f"--api-key-env {api_key_env}: that environment variable is not set")
+        llm = OpenAICompatLLM(openai_base_url(spec[len("openai:"):]), model, api_key_env=api_key_env or DEFAULT_KEY_ENV,
+                              sleep=_patient_sleep)
     else:
         raise LLMError(f"unknown --llm {spec!r}: expected scripted, replay:FILE or openai:BASE_URL")
     if record:
-        llm = RecordingLLM(llm, Path(record))
-    return MeteredLLM(llm)
+        llm = RecordingLLM(llm, files.staged_append(record))
+    return CheckedLLM(llm)
+
+
+def _patient_sleep(seconds: float) -> None:
+    """The retry pause of the OpenAI client, said aloud on a terminal so a slow server does not look like a hang
+    (not in a log: there a failing command's stderr is its one error line)."""
+    progress.note(f"the LLM server did not answer; retrying in {seconds:.1f} s")
+    time.sleep(seconds)
+
+
+class CheckedLLM(MeteredLLM):
+    """`MeteredLLM` that remembers the first failure of its backend; `check()` raises it again."""
+
+    def __init__(self, inner) -> None:
+        super().__init__(inner)
+        self.failure: str | None = None
+
+    def complete(self, request):
+        try:
+            return super().complete(request)
+        except LLMError as exc:
+            if self.failure is None:
+                self.failure = str(exc)
+            raise
+
+    def check(self) -> None:
+        if self.failure is not None:
+            raise LLMError(self.failure)
+
+
+class CheckedFactory:
+    """Calls ``make()`` for a fresh LLM per episode and checks each one the next time (and at `check()`)."""
+
+    def __init__(self, make) -> None:
+        self.make, self.last = make, None
+
+    def __call__(self):
+        self.check()
+        self.last = self.make()
+        return self.last
+
+    def check(self) -> None:
+        if self.last is not None:
+            self.last.check()

@@ -74,7 +74,7 @@ def tabletop_env(task: str, seed: int):
 
 
 def make_llm(spec: str, model: str | None = None, record: str | None = None,
-             api_key_env: str = "OPENAI_API_KEY") -> MeteredLLM:
+             api_key_env: str | None = None) -> MeteredLLM:
     """--llm scripted | replay:FILE | openai:URL (with --model NAME); --record FILE wraps any of them."""
     from llm_stub.tabletop import ScriptedTabletopLLM
     from reference.harness import llms

@@ -1,0 +1,238 @@
+"""The command line's file discipline: bounded reads, safe writes, output paths checked before any work.
+
+Reading: every text file is decoded as UTF-8 (a bad byte is named with its offset), JSON is
+parsed with a nesting limit and with integers capped in length, and a file larger than a cap is
+refused before it is read (``/dev/zero`` is not a plan). Every failure is an `InputError` whose
+message names the file and, where it can, the line and field; the CLI prints it as one line.
+
+Writing: a file is written to a temporary file in the same folder and renamed into place
+(`os.replace`), so a reader sees the old bytes or the new ones, never half a file; a folder is
+built beside its destination and moved in at the end. `check_output_path` runs before the
+work starts, so a run is never thrown away for a typo in an output path. Writes that must wait
+for the end of a command (a recording appended call by call) are staged with `staged_append`
+and land only when `commit_staged` runs; an interrupted or failed command calls
+`discard_staged` and every pre-existing file keeps its bytes.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+MAX_JSON_DEPTH = 200  # deeper than any scene graph, case file or recording line we write
+MAX_INT_DIGITS = 30  # node ids, seeds and counts fit in 20 digits; 30 leaves room and stays cheap
+MAX_FILE_BYTES = 256 * 1024 * 1024  # larger inputs are refused rather than read into memory
+
+
+class InputError(ValueError):
+    """An input file (or stdin line) that cannot be used: one line naming where and why."""
+
+
+# --------------------------------------------------------------------------- reading
+
+def read_bytes(path, what: str = "file", limit: int = MAX_FILE_BYTES) -> bytes:
+    """At most ``limit`` bytes of ``path``; more (a device, a runaway file) is an InputError, not a MemoryError."""
+    try:
+        with open(path, "rb") as handle:
+            data = handle.read(limit + 1)
+    except IsADirectoryError:
+        raise InputError(f"{path}: {what} is a directory") from None
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read the {what}: {exc.strerror or exc}") from None
+    if len(data) > limit:
+        raise InputError(f"{path}: the {what} is larger than {limit} bytes")
+    return data
+
+
+def decode_utf8(data: bytes, where: str) -> str:
+    """``data`` as UTF-8 text; a bad byte is named by line and byte offset."""
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        raise InputError(f"{where}: line {line}: not UTF-8 text (byte 0x{data[exc.start]:02x} at offset "
+                         f"{exc.start})") from None
+
+
+def read_text(path, what: str = "file", limit: int = MAX_FILE_BYTES) -> str:
+    """The UTF-8 text of ``path`` (see `read_bytes` and `decode_utf8`)."""
+    return decode_utf8(read_bytes(path, what, limit), str(path))
+
+
+def _bounded_int(text: str) -> int:
+    digits = text.lstrip("-")
+    if len(digits) > MAX_INT_DIGITS:
+        raise InputError(f"an integer of {len(digits)} digits (at most {MAX_INT_DIGITS} are accepted)")
+    return int(text)
+
+
+def _refuse_constant(name: str):
+    raise InputError(f"{name} is not JSON")
+
+
+def json_depth(value) -> int:
+    """Nesting depth of a parsed JSON value (iterative: a deep value cannot overflow the stack here)."""
+    deepest, stack = 0, [(value, 1)]
+    while stack:
+        item, depth = stack.pop()
+        if isinstance(item, (dict, list)):
+            deepest = max(deepest, depth)
+            if depth > MAX_JSON_DEPTH:
+                return depth
+            stack.extend((child, depth + 1) for child in (item.values() if isinstance(item, dict) else item))
+    return deepest
+
+
+def loads_json(text: str, where: str, max_depth: int = MAX_JSON_DEPTH):
+    """Parse JSON text; bad syntax, nesting deeper than ``max_depth``, huge integers, NaN are InputErrors."""
+    try:
+        value = json.loads(text, parse_int=_bounded_int, parse_constant=_refuse_constant)
+    except RecursionError:
+        raise InputError(f"{where}: JSON nested deeper than {max_depth} levels") from None
+    except json.JSONDecodeError as exc:
+        raise InputError(f"{where}: line {exc.lineno}: not JSON: {exc.msg} (column {exc.colno})") from None
+    except InputError as exc:
+        raise InputError(f"{where}: {exc}") from None
+    except ValueError as exc:  # the interpreter's own integer limit, should a value slip past parse_int
+        raise InputError(f"{where}: {exc}") from None
+    if json_depth(value) > max_depth:
+        raise InputError(f"{where}: JSON nested deeper than {max_depth} levels")
+    return value
+
+
+def load_json(path, what: str = "file"):
+    """A JSON file, read as UTF-8 and parsed with `loads_json`."""
+    return loads_json(read_text(path, what), str(path))
+
+
+def json_lines(path, what: str = "file"):
+    """(line number, value) for every non-blank line of a JSON Lines file; errors name the line."""
+    for number, line in enumerate(read_text(path, what).splitlines(), start=1):
+        if line.strip():
+            yield number, loads_json(line, f"{path}: line {number}")
+
+
+def parse_int(text: str, where: str, low: int | None = None, high: int | None = None) -> int:
+    """A decimal integer of bounded size (and range), or an InputError naming ``where``."""
+    stripped = text.strip()
+    if len(stripped.lstrip("+-")) > MAX_INT_DIGITS or not stripped.lstrip("+-").isdigit():
+        raise InputError(f"{where}: expected an integer of at most {MAX_INT_DIGITS} digits, got {text[:40]!r}")
+    value = int(stripped)
+    if (low is not None and value < low) or (high is not None and value > high):
+        raise InputError(f"{where}: {value} is outside {low}..{high}")
+    return value
+
+
+# --------------------------------------------------------------------------- writing
+
+def check_output_path(path, what: str = "output file") -> Path:
+    """Fail now, before any work, when ``path`` cannot be written later: its folder missing, it a folder."""
+    path = Path(path)
+    folder = path.parent if str(path.parent) else Path(".")
+    if path.is_dir():
+        raise InputError(f"{path}: the {what} is a directory")
+    if not folder.is_dir():
+        raise InputError(f"{path}: no such directory for the {what}: {folder}")
+    if not os.access(folder, os.W_OK):
+        raise InputError(f"{path}: the directory of the {what} is not writable")
+    return path
+
+
+def check_output_dir(path, what: str = "output folder") -> Path:
+    """Like `check_output_path` for a folder that will be built aside and moved in."""
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise InputError(f"{path}: the {what} exists and is not a directory")
+    check_output_path(path / "x", what) if path.is_dir() else check_output_path(path, what)
+    return path
+
+
+def atomic_write_bytes(path, data: bytes) -> None:
+    """Write ``data`` to a temporary file beside ``path`` and rename it into place."""
+    path = Path(path)
+    handle, temp = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".", prefix=f".{path.name}.",
+                                    suffix=".tmp")
+    try:
+        with os.fdopen(handle, "wb") as out:
+            out.write(data)
+            out.flush()
+            os.fsync(out.fileno())
+        os.replace(temp, path)
+    except BaseException:
+        Path(temp).unlink(missing_ok=True)
+        raise
+
+
+def atomic_write_text(path, text: str) -> None:
+    atomic_write_bytes(path, text.encode("utf-8"))
+
+
+class StagedDir:
+    """A folder built beside ``final`` (``with StagedDir(final) as work: ...``) and moved in on success.
+
+    On success each file of the staging folder replaces its namesake in ``final`` (created if need
+    be) by `os.replace`, so files of ``final`` that the run did not write are kept; on any exception,
+    Ctrl-C included, the staging folder is removed and ``final`` is untouched.
+    """
+
+    def __init__(self, final) -> None:
+        self.final = Path(final)
+        self.path: Path | None = None
+
+    def __enter__(self) -> Path:
+        parent = self.final.parent if str(self.final.parent) else Path(".")
+        self.path = Path(tempfile.mkdtemp(dir=parent, prefix=f".{self.final.name}.", suffix=".tmp"))
+        return self.path
+
+    def __exit__(self, kind, value, traceback) -> None:
+        try:
+            if kind is None:
+                self._move_in()
+        finally:
+            shutil.rmtree(self.path, ignore_errors=True)
+
+    def _move_in(self) -> None:
+        if not self.final.exists():
+            os.replace(self.path, self.final)
+            return
+        for source in sorted(self.path.rglob("*")):
+            target = self.final / source.relative_to(self.path)
+            if source.is_dir():
+                target.mkdir(exist_ok=True)
+            else:
+                os.replace(source, target)
+
+
+# --------------------------------------------------------------------------- staged appends
+
+_STAGED: dict[Path, Path] = {}  # final path -> temporary copy being appended to
+
+
+def staged_append(path) -> Path:
+    """The temporary file to append to in place of ``path`` (a copy of its current bytes, made once)."""
+    final = Path(path).resolve()
+    if final not in _STAGED:
+        check_output_path(final)
+        handle, temp = tempfile.mkstemp(dir=final.parent, prefix=f".{final.name}.", suffix=".tmp")
+        os.close(handle)
+        if final.exists():
+            shutil.copyfile(final, temp)
+        _STAGED[final] = Path(temp)
+    return _STAGED[final]
+
+
+def commit_staged() -> None:
+    """Move every staged file into place (the command succeeded)."""
+    while _STAGED:
+        final, temp = _STAGED.popitem()
+        os.replace(temp, final)
+
+
+def discard_staged() -> None:
+    """Drop every staged file (the command failed or was interrupted): the originals keep their bytes."""
+    while _STAGED:
+        _, temp = _STAGED.popitem()
+        temp.unlink(missing_ok=True)
