@@ -166,11 +166,16 @@ def check(directory: Path = DEFAULT_DIR) -> list[CheckResult]:
 def _check_file(path: Path, suite: Suite | None, suite_name: str, descriptions: dict[str, Path]) -> str | None:
     if suite is None:
         return f"folder {suite_name!r} is not a known suite"
-    text = path.read_text(encoding="utf-8")
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except UnicodeDecodeError as exc:
+        return f"not UTF-8 text (byte at offset {exc.start})"
     try:
         doc = json.loads(text, parse_constant=_refuse_constant)
     except (json.JSONDecodeError, ValueError) as exc:
         return f"not valid JSON: {exc}"
+    except RecursionError:
+        return "not valid JSON: nested too deeply"
     try:
         _check_envelope(doc, path, suite)
     except CaseError as exc:

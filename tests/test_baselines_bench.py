@@ -47,7 +47,9 @@ def test_slope_is_least_squares():
     assert bench.slope([1, 1], [3, 5]) == 0.0
 
 
-def test_brittleness_writes_a_png(tmp_path, capsys):
-    png = tmp_path / "b.png"
-    assert main(["bench", "brittleness", "--limit", "1", "--seeds", "1", "--png", str(png), "--json"]) == 0
-    assert png.read_bytes().startswith(b"\x89PNG") and "brittleness" in json.loads(capsys.readouterr().out)
+def test_brittleness_writes_a_labelled_svg(tmp_path, capsys):
+    svg = tmp_path / "b.svg"
+    assert main(["bench", "brittleness", "--limit", "1", "--seeds", "1", "--svg", str(svg), "--json"]) == 0
+    text = svg.read_text(encoding="utf-8")
+    assert text.startswith("<svg") and "brittleness" in text and "legend" in text
+    assert "brittleness" in json.loads(capsys.readouterr().out)

@@ -11,7 +11,6 @@ import json
 import math
 import sys
 import time
-from pathlib import Path
 
 from reference import metrics
 
@@ -29,8 +28,9 @@ def register(sub) -> None:
 
 def _common(parser, seeds: int = 3) -> None:
     parser.add_argument("--seeds", type=int, default=seeds, help=f"episode seeds 0..N-1 (default {seeds})")
-    parser.add_argument("--limit", type=int, default=None, help="first N tasks of each split (quick runs)")
-    parser.add_argument("--workers", type=int, default=1, help="worker processes (results do not depend on it)")
+    parser.add_argument("--limit", type=int, default=None, help="first N tasks of each split (default: all)")
+    parser.add_argument("--workers", type=int, default=1,
+                        help="worker processes, at most the CPU count (default 1; results do not depend on it)")
     parser.add_argument("--json", action="store_true", help='print {"rows": [...]}')
     from reference.harness.llms import add_llm_arguments
     add_llm_arguments(parser)
@@ -43,16 +43,16 @@ def register_bench(bench) -> None:
     p = bench.add_parser("table2", help="TTA* Table II: the ablations on hard Base")
     _common(p)
     p.set_defaults(handler=_table2)
-    p = bench.add_parser("brittleness", help="TTA* Fig. 3 / Eq. 10 per method, with a PNG bar chart")
+    p = bench.add_parser("brittleness", help="TTA* Fig. 3 / Eq. 10 per method, with an SVG bar chart")
     _common(p)
-    p.add_argument("--png", default="brittleness.png", help="where to write the chart (default brittleness.png)")
+    p.add_argument("--svg", default="brittleness.svg", help="where to write the chart (default brittleness.svg)")
     p.set_defaults(handler=_brittleness)
     p = bench.add_parser("calibration", help="the stub's calibration run: CoT on the Base split (docs/llm-stub.md)")
     _common(p, seeds=1)
     p.set_defaults(handler=_calibration)
-    p = bench.add_parser("scaling", help="goals 1..6: success, LLM calls, expansions, wall time; PNG line plot")
+    p = bench.add_parser("scaling", help="goals 1..6: success, LLM calls, expansions, wall time; SVG line plot")
     _common(p, seeds=1)
-    p.add_argument("--png", default="scaling.png", help="where to write the plot (default scaling.png)")
+    p.add_argument("--svg", default="scaling.svg", help="where to write the plot (default scaling.svg)")
     p.set_defaults(handler=_scaling)
 
 
@@ -65,6 +65,12 @@ def _check(args) -> None:
         raise CommandError("--limit must be at least 1")
     if args.workers < 1:
         raise CommandError("--workers must be at least 1")
+    from reference.harness.bounds import cap_workers
+    args.workers = cap_workers(args.workers)
+    from reference.harness import files
+    for flag in ("record", "svg"):
+        if getattr(args, flag, None):
+            files.check_output_path(getattr(args, flag), f"--{flag} file")
     if args.record and args.workers > 1:
         raise CommandError("--record needs --workers 1 (one process appends the calls in job order)")
     from llm_stub.household import ScriptedHouseholdLLM
@@ -111,7 +117,8 @@ def run_jobs(jobs: list[tuple], workers: int, llm_spec: tuple | None = None) -> 
     size = max(1, math.ceil(len(jobs) / (workers * 8)))
     chunks = [jobs[i:i + size] for i in range(0, len(jobs), size)]
     out: list[dict] = []
-    with multiprocessing.get_context("spawn").Pool(workers) as pool:
+    from reference.harness.bounds import ignore_interrupts
+    with multiprocessing.get_context("spawn").Pool(workers, initializer=ignore_interrupts) as pool:
         for done, part in enumerate(pool.imap(_chunk, [(c, llm_spec) for c in chunks])):  # imap keeps the order
             out += part
             print(f"chunk {done + 1}/{len(chunks)}", file=sys.stderr, end="\r")
@@ -193,18 +200,20 @@ def brittleness(table: list[dict]) -> dict[str, float | None]:
 
 
 def _brittleness(args) -> int:
+    from reference.harness import files
     from reference.harness.charts import bar_chart
 
     table = _run(args, TABLE1_METHODS, (("base", "simple"), ("base", "hard")))
     values = brittleness(table)
-    Path(args.png).write_bytes(bar_chart([(m, v or 0.0) for m, v in values.items()]))
+    files.atomic_write_text(args.svg, bar_chart(list(values.items()), "TTA* Fig. 3: brittleness (Eq. 10), Base simple "
+                                                "-> hard", "brittleness (% of SR lost)"))
     if args.json:
-        print(json.dumps({"rows": table, "brittleness": values, "png": args.png}, sort_keys=True))
+        print(json.dumps({"rows": table, "brittleness": values, "svg": args.svg}, sort_keys=True))
     else:
         _print(table, False)
         for method, value in values.items():
             print(f"brittleness {method:12} {'undefined' if value is None else f'{value:.2f}%'}")
-        print(f"chart: {args.png}")
+        print(f"chart: {args.svg}")
     return 0
 
 
@@ -216,6 +225,7 @@ def slope(xs: list[float], ys: list[float]) -> float:
 
 
 def _scaling(args) -> int:
+    from reference.harness import files
     from reference.harness.charts import line_chart
 
     splits = tuple(("scaling", f"goals_{g}") for g in range(1, 7))
@@ -227,13 +237,14 @@ def _scaling(args) -> int:
         fits[method] = {k: round(slope(goals, [r[k] for r in mine]), 3) for k in ("sr", "llm_calls", "expansions",
                                                                                    "wall_s")}
     series = [(m, [r["llm_calls"] for r in table if r["method"] == m]) for m in SCALING_METHODS]
-    Path(args.png).write_bytes(line_chart(series))
+    files.atomic_write_text(args.svg, line_chart(series, list(range(1, 7)), "LLM calls per task as goals are added "
+                                                 "(scaling split)", "LLM calls per task (mean)", "goals in the task"))
     if args.json:
-        print(json.dumps({"rows": table, "slope_per_goal": fits, "png": args.png}, sort_keys=True))
+        print(json.dumps({"rows": table, "slope_per_goal": fits, "svg": args.svg}, sort_keys=True))
     else:
         _print(table, False)
         for method, fit in fits.items():
             print(f"slope per added goal {method:12} SR {fit['sr']:+.2f} pts, LLM calls {fit['llm_calls']:+.1f}, "
                   f"expansions {fit['expansions']:+.1f}, wall {fit['wall_s']:+.4f} s")
-        print(f"plot (LLM calls per task vs goals): {args.png}")
+        print(f"plot (LLM calls per task vs goals): {args.svg}")
     return 0

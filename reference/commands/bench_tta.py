@@ -17,7 +17,8 @@ def register_bench(bench) -> None:
                               description="Runs TTA* on hard Base tasks with the scripted LLM, times the LLM calls "
                                           "apart, and reports the median over episodes of (episode time - LLM time) "
                                           "/ LLM calls. Target: at most 1 ms on 2 cores.")
-    parser.add_argument("--tasks", type=int, default=30, help="number of hard Base tasks (default 30)")
+    parser.add_argument("--tasks", type=int, default=30,
+                        help="number of hard Base tasks, the first N of the split (default 30)")
     parser.add_argument("--json", action="store_true", help='print {"median_ms_per_llm_call": x, ...}')
     parser.set_defaults(handler=_overhead)
 
@@ -41,8 +42,9 @@ def _overhead(args) -> int:
     from reference.harness import household
     from reference.tta import run_tta
 
-    if args.tasks < 1:
-        raise CommandError("--tasks must be at least 1")
+    available = len(household.tasks("base", "hard"))
+    if not 1 <= args.tasks <= available:
+        raise CommandError(f"--tasks must be in 1..{available} (base/hard has {available} tasks), got {args.tasks}")
     index = household.expert_index()  # built once per run, outside the timed episodes
     per_call, llm_share = [], []
     for i in range(args.tasks):

@@ -39,12 +39,15 @@ def register(subparsers) -> None:
     run = subparsers.add_parser("dahlia", help="run DAHLIA's planner/reporter loop on one tabletop task",
                                 description="DAHLIA Sec. III: code plan -> sandbox -> reporter -> feedback, until the "
                                             "reporter confirms success or the episode limit.")
-    run.add_argument("--task", required=True, help="task label: A-J or G1-G10")
+    run.add_argument("--task", required=True, help="task label (required): A-J (seen) or G1-G10 (unseen)")
     run.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")
     run.add_argument("--variant", default="full", choices=sorted(dahlia.VARIANTS), help="framework (default full)")
-    run.add_argument("--max-episodes", type=int, default=dahlia.Config.max_episodes, help="episode limit")
+    run.add_argument("--max-episodes", type=int, default=dahlia.Config.max_episodes,
+                     help=f"most planner/reporter episodes before giving up (default {dahlia.Config.max_episodes}; "
+                          "open-loop variants run one)")
     _add_llm_flags(run)
-    run.add_argument("--render", metavar="DIR", help="write before/after PNGs of every episode into DIR")
+    run.add_argument("--render", metavar="DIR", help="write before/after PNGs of every episode into DIR, built aside "
+                                                   "and moved in when the run ends (default: none)")
     run.add_argument("--images", action="store_true", help="attach the PNGs to the reporter request (for a VLM)")
     run.add_argument("--json", action="store_true", help="print one JSON object")
     run.set_defaults(handler=_dahlia)
@@ -56,7 +59,7 @@ def register(subparsers) -> None:
                           description="Runs a plan file against the initial scene of TASK/SEED with the API of "
                                       "DAHLIA Table I only (no LMPs). Exits 0 whatever the plan did.")
     plan.add_argument("plan", help="the plan file (Python source)")
-    plan.add_argument("--task", required=True, help="task label: A-J or G1-G10")
+    plan.add_argument("--task", required=True, help="task label (required): A-J or G1-G10")
     plan.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")
     plan.add_argument("--json", action="store_true", help="print one JSON object")
     plan.set_defaults(handler=_sandbox_run)
@@ -68,8 +71,9 @@ def register_bench(bench_subparsers) -> None:
                                             description=f"Success rate over seeds 0..N-1 for each task of DAHLIA "
                                                         f"Table {table} and each framework, scored on the final state.")
         bench.add_argument("--seeds", type=int, default=50, help="seeds per task (default 50)")
-        bench.add_argument("--variants", default=",".join(BENCH_ORDER), help="comma-separated frameworks")
-        bench.add_argument("--tasks", default=",".join(tasks), help="comma-separated tasks")
+        bench.add_argument("--variants", default=",".join(BENCH_ORDER),
+                           help=f"comma-separated frameworks (default {','.join(BENCH_ORDER)})")
+        bench.add_argument("--tasks", default=",".join(tasks), help=f"comma-separated tasks (default {','.join(tasks)})")
         bench.add_argument("--json", action="store_true", help="print machine-readable JSON")
         _add_llm_flags(bench)
         bench.set_defaults(handler=_bench, table=name)

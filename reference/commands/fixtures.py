@@ -52,7 +52,7 @@ def register(sub) -> None:
     fixtures_sub = parser.add_subparsers(dest="fixtures_command", metavar="ACTION", required=True)
     record = fixtures_sub.add_parser("record", help="re-run every recorded command with the scripted LLM, recording",
                                      description="Rewrites fixtures/recorded/*.jsonl and MANIFEST.json.")
-    record.add_argument("--only", metavar="NAME", help="record this one only")
+    record.add_argument("--only", metavar="NAME", help=f"record this one only (default: all of {', '.join(RECORDINGS)})")
     record.set_defaults(handler=_record)
     verify = fixtures_sub.add_parser("verify", help="replay every recording and report any drift",
                                      description="Exit status 1 when a replay differs, a request is no longer "

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 
 from reference import golden
 from reference.commands import CommandError
+from reference.harness import files
 
 
 def register(sub) -> None:
@@ -27,7 +27,7 @@ def register(sub) -> None:
                                   description="Rewrite every case file from the suites' generators "
                                               "(a second run changes no byte) and delete stale ones.")
     regen.add_argument("--out", type=Path, default=golden.DEFAULT_DIR, help="golden root to write (default: fixtures/golden)")
-    regen.add_argument("--suite", help="regenerate this suite only")
+    regen.add_argument("--suite", help="regenerate this suite only (default: every suite; `lhref golden list` names them)")
     regen.set_defaults(handler=_regen)
 
     run = golden_sub.add_parser("run", help="read input objects (JSON Lines) on stdin, print expected objects",
@@ -36,7 +36,9 @@ def register(sub) -> None:
     run.add_argument("suite", help="suite name, e.g. task_tree.execute")
     run.set_defaults(handler=_run)
 
-    listing = golden_sub.add_parser("list", help="list the suites and their case counts")
+    listing = golden_sub.add_parser("list", help="list the suites and their case counts",
+                                    description="Print one line per suite: its name, a tab, and how many cases its "
+                                                "generator makes.")
     listing.set_defaults(handler=_list)
 
 
@@ -58,8 +60,12 @@ def _check(args) -> int:
 
 
 def _regen(args) -> int:
+    if args.suite is not None and args.suite not in golden.all_suites():
+        raise CommandError(f"unknown suite {args.suite!r}; known: {', '.join(golden.all_suites())}")
+    files.check_output_dir(args.out, "--out folder")
     try:
-        counts = golden.regen(args.out, only=args.suite)
+        with files.SwappedDir(args.out) as work:  # built aside, swapped in whole: Ctrl-C leaves --out as it was
+            counts = golden.regen(work, only=args.suite)
     except golden.CaseError as exc:
         raise CommandError(str(exc)) from None
     for name, count in counts.items():
@@ -72,14 +78,14 @@ def _run(args) -> int:
     if args.suite not in suites:
         raise CommandError(f"unknown suite {args.suite!r}; known: {', '.join(suites)}")
     suite = suites[args.suite]
-    for number, line in enumerate(sys.stdin, start=1):
+    for number, raw in enumerate(sys.stdin.buffer, start=1):
+        where = f"stdin line {number}"
+        line = files.decode_utf8(raw, where)
         if not line.strip():
             continue
         try:
-            data = json.loads(line)
+            data = files.loads_json(line, where)
             expected = golden.run_input(suite, data)
-        except json.JSONDecodeError as exc:
-            raise CommandError(f"stdin line {number}: not valid JSON: {exc}") from None
         except golden.CaseError as exc:
             raise CommandError(f"stdin line {number}: {exc}") from None
         print(golden.compact_json(expected), flush=True)

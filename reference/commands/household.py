@@ -30,8 +30,8 @@ def register(subparsers) -> None:
     run = sub.add_parser("exec", help="execute a script on a scene graph and print the steps and final graph",
                          description="Execute VirtualHome script lines on a scene-graph JSON; stops at the first "
                                      "failing line unless --keep-going.")
-    run.add_argument("--graph", help="scene-graph JSON file ({nodes, edges})")
-    run.add_argument("--script", help="script file, one '[Action] <name> (id)' per line")
+    run.add_argument("--graph", help="scene-graph JSON file ({nodes, edges}), e.g. from `lhref household export`")
+    run.add_argument("--script", help="script file, one '[Action] <name> (id)' per line (UTF-8)")
     run.add_argument("--jobs", help="JSON Lines file of {\"graph\": path, \"script\": path}; one result per line")
     run.add_argument("--char-id", type=int, default=None, help="acting character node id (default: class 'character')")
     run.add_argument("--keep-going", action="store_true", help="continue after a failing line (it changes nothing)")
@@ -48,10 +48,10 @@ def register(subparsers) -> None:
 
     show = sub.add_parser("show", help="print one task: goal, predicates, scene summary, oracle plan",
                           description="Show a stored task and the oracle's plan for it.")
-    show.add_argument("--split", required=True, help="base, novel_scene, novel_object, novel_task, "
-                                                     "novel_composition, scaling or training")
-    show.add_argument("--difficulty", required=True, help="simple or hard (scaling: goals_1 .. goals_6)")
-    show.add_argument("--task", type=int, required=True, help="task index within the split")
+    show.add_argument("--split", required=True, help="split (required): base, novel_scene, novel_object, "
+                                                     "novel_task, novel_composition, scaling or training")
+    show.add_argument("--difficulty", required=True, help="simple or hard (required; scaling: goals_1 .. goals_6)")
+    show.add_argument("--task", type=int, required=True, help="task index within the split (required)")
     show.add_argument("--json", action="store_true", help="print one JSON object")
     show.add_argument("--fixtures", default=None, help="fixtures directory (default: the repository's)")
     show.set_defaults(handler=cmd_show)

@@ -12,6 +12,7 @@ import json
 
 from reference import dahlia
 from reference.commands import CommandError
+from reference.commands.table5 import CALVIN, FRANKA
 from reference.commands.dahlia import episode_account, plural
 from reference.harness import files
 
@@ -25,34 +26,44 @@ def register(subparsers) -> None:
                            description="Print the instruction and the camera's view of TASK under SEED.")
     _common(scene)
     scene.add_argument("--after-oracle", action="store_true", help="show the scene after the scripted oracle")
-    scene.add_argument("--render", metavar="PNG", help="also write the scene as a PNG")
+    scene.add_argument("--render", metavar="PNG", help="also write the scene as a PNG, with a labelled SVG beside it "
+                                                    "(default: none)")
     scene.set_defaults(handler=_scene)
     run = sub.add_parser("run", help="run DAHLIA's planner/reporter loop on one subtask",
                          description="DAHLIA Sec. III on a kitchen subtask; ground truth is scored after the loop.")
     _common(run)
     run.add_argument("--variant", default="full", choices=sorted(dahlia.VARIANTS), help="framework (default full)")
-    run.add_argument("--max-episodes", type=int, default=dahlia.Config.max_episodes, help="episode limit")
+    run.add_argument("--max-episodes", type=int, default=dahlia.Config.max_episodes,
+                     help=f"most planner/reporter episodes before giving up (default {dahlia.Config.max_episodes})")
     from reference.harness.llms import add_llm_arguments
     add_llm_arguments(run)
-    run.add_argument("--render", metavar="DIR", help="write before/after PNGs of every episode into DIR")
+    run.add_argument("--render", metavar="DIR", help="write before/after PNGs of every episode into DIR, built aside "
+                                                   "and moved in when the run ends (default: none)")
     run.set_defaults(handler=_run)
 
 
+KITCHEN_TASKS = CALVIN + FRANKA
+
+
 def _common(parser) -> None:
-    parser.add_argument("--task", required=True, help="subtask: lift_block, rotate_block, ..., hinge_cabinet")
+    parser.add_argument("--task", required=True, help="subtask (required): " + ", ".join(KITCHEN_TASKS))
     parser.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
 
 
 def _scene(args) -> int:
+    from reference.commands.tabletop import write_render
     from reference.harness.kitchen import kitchen_env
+
+    def scene_env():
+        env = kitchen_env(args.task, args.seed)
+        if args.after_oracle:
+            env.run_oracle()
+        return env
+
     if args.render:
-        files.check_output_path(args.render, "--render file")
-    env = kitchen_env(args.task, args.seed)
-    if args.after_oracle:
-        env.run_oracle()
-    if args.render:
-        files.atomic_write_bytes(args.render, env.render_png())
+        write_render(args.render, scene_env, f"kitchen {args.task} seed {args.seed}")
+    env = scene_env()
     data = {"task": args.task, "seed": args.seed, "instruction": env.instruction, "params": env.episode.params,
             "success": env.success(), "scene": env.scene()}
     if args.json:

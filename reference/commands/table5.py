@@ -41,7 +41,7 @@ def register_bench(bench_subparsers) -> None:
     bench.set_defaults(handler=_table5)
     oracle = bench_subparsers.add_parser(
         "kitchen-oracle", help="SR of the scripted oracle skills on the Table V subtasks",
-        description="Runs each subtask's oracle (public kitchen API only) on seeds 0..N-1 and prints its SR (%%).")
+        description="Runs each subtask's oracle (public kitchen API only) on seeds 0..N-1 and prints its SR (%).")
     oracle.add_argument("--seeds", type=int, default=50, help="seeds per subtask (default 50)")
     oracle.add_argument("--json", action="store_true", help="print {task: sr}")
     oracle.set_defaults(handler=_oracle)

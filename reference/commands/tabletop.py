@@ -24,7 +24,7 @@ def register(subparsers) -> None:
     scene = sub.add_parser("scene", help="print a task's instruction and what the camera sees",
                            description="Print the instruction, its parameters and the camera's structured view "
                                        "of TASK under SEED (--after-oracle: after the scripted oracle ran).")
-    scene.add_argument("--task", required=True, help="task label: A-J or G1-G10")
+    scene.add_argument("--task", required=True, help="task label (required): A-J or G1-G10")
     scene.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")
     scene.add_argument("--after-oracle", action="store_true", help="show the scene after the oracle")
     scene.add_argument("--json", action="store_true", help="print machine-readable JSON")
@@ -33,16 +33,17 @@ def register(subparsers) -> None:
     render = sub.add_parser("render", help="write a top-down PNG of a task's scene",
                             description="Write the initial scene of TASK under SEED as a PNG "
                                         "(--after-oracle: the scene after the scripted oracle ran).")
-    render.add_argument("--task", required=True, help="task label: A-J or G1-G10")
+    render.add_argument("--task", required=True, help="task label (required): A-J or G1-G10")
     render.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")
-    render.add_argument("--out", required=True, help="PNG file to write")
+    render.add_argument("--out", required=True, help="PNG file to write (required); a labelled SVG (legend of names "
+                                                                   "and ids, stack levels, the task) goes beside it")
     render.add_argument("--after-oracle", action="store_true", help="render the final scene after the oracle")
     render.set_defaults(handler=_render)
 
     oracle = sub.add_parser("oracle", help="run each task's scripted oracle over seeds and report success",
                             description="Run the scripted oracle of each task on seeds 0..N-1 and print the "
                                         "success rate and the final state hash of every seed.")
-    oracle.add_argument("--tasks", default="all", help="'all' or a comma-separated list such as A,B,G1")
+    oracle.add_argument("--tasks", default="all", help="'all' (the default) or a comma-separated list such as A,B,G1")
     oracle.add_argument("--seeds", type=int, default=50, help="number of seeds per task (default 50)")
     oracle.add_argument("--json", action="store_true", help="print machine-readable JSON")
     oracle.set_defaults(handler=_oracle)
@@ -92,6 +93,8 @@ def _scene(args) -> int:
         print(json.dumps(report, sort_keys=True))
         return 0
     print(env.instruction)
+    if report["params"]:
+        print("parameters: " + ", ".join(f"{k} = {v}" for k, v in sorted(report["params"].items())))
     for obj in report["scene"]["objects"]:
         x, y, z = obj["position"]
         print(f"  {obj['name']:40s} at ({x:.3f}, {y:.3f}, {z:.3f}) level {obj['level']}")
@@ -99,11 +102,26 @@ def _scene(args) -> int:
 
 
 def _render(args) -> int:
-    from reference.harness import files
-    files.check_output_path(args.out, "--out file")
-    env = _episode(args)
-    files.atomic_write_bytes(args.out, env.render_png())
+    write_render(args.out, lambda: _episode(args), f"tabletop {args.task} seed {args.seed}")
     return 0
+
+
+def write_render(out, make_env, title: str) -> None:
+    """The PNG at ``out`` (what the reporter sees) and a labelled SVG beside it (for people)."""
+    from pathlib import Path
+
+    from reference.harness import files
+    from reference.scene_svg import render_scene_svg
+
+    out = Path(out)
+    if out.suffix.lower() == ".svg":
+        raise CommandError(f"{out}: give the PNG's path; the labelled SVG is written beside it as {out.stem}.svg")
+    svg = out.with_suffix(".svg")
+    files.check_output_path(out, "render file")
+    files.check_output_path(svg, "render file's SVG")
+    env = make_env()
+    files.atomic_write_bytes(out, env.render_png())
+    files.atomic_write_text(svg, render_scene_svg(env.scene()["objects"], env.instruction, title))
 
 
 def _oracle(args) -> int:

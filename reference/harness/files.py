@@ -192,7 +192,8 @@ class StagedDir:
             if kind is None:
                 self._move_in()
         finally:
-            shutil.rmtree(self.path, ignore_errors=True)
+            if self.path.exists():
+                shutil.rmtree(self.path, ignore_errors=True)
 
     def _move_in(self) -> None:
         if not self.final.exists():
@@ -204,6 +205,30 @@ class StagedDir:
                 target.mkdir(exist_ok=True)
             else:
                 os.replace(source, target)
+
+
+class SwappedDir(StagedDir):
+    """A folder rebuilt aside (``with SwappedDir(final) as work: ...``) and swapped in whole on success.
+
+    ``work`` starts as a copy of ``final`` (empty if it does not exist), so a partial rebuild keeps
+    the rest; on success ``final`` is renamed away, ``work`` renamed in and the old copy removed, so
+    files the rebuild deleted are gone; on any exception, Ctrl-C included, ``final`` is untouched.
+    """
+
+    def __enter__(self) -> Path:
+        super().__enter__()
+        if self.final.is_dir():
+            shutil.copytree(self.final, self.path, dirs_exist_ok=True)
+        return self.path
+
+    def _move_in(self) -> None:
+        old = None
+        if self.final.exists():
+            old = Path(tempfile.mkdtemp(dir=self.path.parent, prefix=f".{self.final.name}.", suffix=".old"))
+            os.replace(self.final, old / "previous")
+        os.replace(self.path, self.final)
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
 
 
 # --------------------------------------------------------------------------- staged appends
