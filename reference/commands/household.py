@@ -56,6 +56,20 @@ def register(subparsers) -> None:
     show.add_argument("--fixtures", default=None, help="fixtures directory (default: the repository's)")
     show.set_defaults(handler=cmd_show)
 
+    export = sub.add_parser("export", help="write a task's initial scene graph as VirtualHome JSON",
+                            description="Write the initial scene graph of one stored task as a VirtualHome "
+                                        "scene-graph document ({nodes, edges}); it runs in `lhref household exec "
+                                        "--graph` and in VirtualHome's own evolving_graph executor "
+                                        "(EnvironmentGraph). The goal is not in the file (print it with "
+                                        "`lhref household show`).")
+    export.add_argument("--split", required=True, help="split (required): base, novel_scene, novel_object, "
+                                                       "novel_task, novel_composition, scaling or training")
+    export.add_argument("--difficulty", required=True, help="simple or hard (required; scaling: goals_1 .. goals_6)")
+    export.add_argument("--task", type=int, required=True, help="task index within the split (required)")
+    export.add_argument("--out", required=True, help="JSON file to write (required; written whole or not at all)")
+    export.add_argument("--fixtures", default=None, help="fixtures directory (default: the repository's)")
+    export.set_defaults(handler=cmd_export)
+
     regen = sub.add_parser("fixtures", help="regenerate fixtures/tasks and fixtures/expert (or --check them)",
                            description="Write the task splits and D_expert deterministically; --check only compares.")
     regen.add_argument("--check", action="store_true", help="exit 1 if any stored file differs from a regeneration")
@@ -186,7 +200,7 @@ def cmd_stats(args) -> int:
         sizes[key] = len(tasks)
         solved = 0
         for task in tasks:
-            world = task_world(task)
+            world = _task_world(task)
             try:
                 solve(world.initial, list(world.goal))
                 solved += 1
@@ -215,15 +229,41 @@ def _scene_summary(task: dict) -> list[str]:
     return lines
 
 
-def cmd_show(args) -> int:
+def _task(args) -> dict:
+    """The stored task named by --split/--difficulty/--task (and --fixtures), checked."""
     if not known_split(args.split, args.difficulty):
         raise CommandError(f"unknown split/difficulty {args.split}/{args.difficulty}; "
                            f"known: {', '.join(f'{s}/{d}' for s, d in split_names())}")
     tasks = _load(args.split, args.difficulty, Path(args.fixtures) if args.fixtures else default_root())
     if not 0 <= args.task < len(tasks):
         raise CommandError(f"--task must be in 0..{len(tasks) - 1} for {args.split}/{args.difficulty}")
-    task = tasks[args.task]
-    world = task_world(task)
+    return tasks[args.task]
+
+
+def _task_world(task: dict):
+    try:
+        return task_world(task)
+    except (KeyError, TypeError, ValueError, GraphError) as exc:  # a hand-edited task record
+        raise CommandError(f"task {task.get('id', '?') if isinstance(task, dict) else '?'}: not a valid task record "
+                           f"({type(exc).__name__}: {str(exc)[:80]})") from None
+
+
+def scene_document(task: dict) -> dict:
+    """The task's initial scene graph, VirtualHome's scene-graph JSON (as `State.to_dict` writes it)."""
+    return _task_world(task).reset().to_dict()
+
+
+def cmd_export(args) -> int:
+    files.check_output_path(args.out, "--out file")
+    document = scene_document(_task(args))
+    files.atomic_write_text(args.out, json.dumps(document, indent=1, sort_keys=True) + "\n")
+    print(f"{args.out}: {len(document['nodes'])} nodes, {len(document['edges'])} edges", file=sys.stderr)
+    return 0
+
+
+def cmd_show(args) -> int:
+    task = _task(args)
+    world = _task_world(task)
     try:
         trajectory = solve(world.initial, list(world.goal))
     except OracleError as exc:

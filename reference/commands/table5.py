@@ -84,8 +84,17 @@ def _table5(args) -> int:
     tasks = _tasks(args.tasks)
     from reference.harness.tabletop import make_llm
     make_llm(args.llm, args.model, None, args.api_key_env)  # a bad --llm: one line before anything runs
-    factory = lambda: make_llm(args.llm, args.model, args.record, args.api_key_env)  # noqa: E731
-    rates = table5_rates(tasks, args.seeds, lambda line: print(line, file=sys.stderr), factory)
+    from reference.harness.llms import CheckedFactory
+    # every episode's LLM is checked before the next starts and before a progress line: a dead server or a
+    # replay miss ends the command with one line instead of being scored as failed episodes
+    factory = CheckedFactory(lambda: make_llm(args.llm, args.model, args.record, args.api_key_env))
+
+    def progress(line: str) -> None:
+        factory.check()
+        print(line, file=sys.stderr)
+
+    rates = table5_rates(tasks, args.seeds, progress, factory)
+    factory.check()
     if args.json:
         print(json.dumps(rates, sort_keys=True))
         return 0

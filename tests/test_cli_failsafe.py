@@ -1,0 +1,320 @@
+"""Every command fails safe: each bad-input kind is one `lhref: error:` line and exit 2 (1 for a check that found a
+difference), never a traceback; an infrastructure failure is never a score; Ctrl-C exits 130 and leaves files as
+they were."""
+
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from worlds.household.testing import tiny_scene
+
+ROOT = Path(__file__).resolve().parents[1]
+BAD_BYTES = b"[Walk] <fridge> (10)\n\xff\xfe not utf-8\n"
+
+
+def lhref(*args, stdin: bytes | None = None, cwd=None) -> subprocess.CompletedProcess:
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    env.pop("LHREF_DEBUG", None)
+    return subprocess.run([sys.executable, "-m", "reference", *map(str, args)], input=stdin, capture_output=True,
+                          cwd=cwd or ROOT, env=env, timeout=600)
+
+
+def one_error_line(proc, *fragments: str, status: int = 2) -> str:
+    err = proc.stderr.decode("utf-8", "replace")
+    assert "Traceback" not in err, err
+    lines = err.strip().splitlines()
+    assert proc.returncode == status, (proc.returncode, err)
+    assert len(lines) == 1 and lines[0].startswith("lhref: error: "), err
+    for fragment in fragments:
+        assert fragment in lines[0], (fragment, lines[0])
+    return lines[0]
+
+
+def dead_url() -> str:
+    with socket.socket() as s:  # a port nobody listens on: bound, then closed
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    return f"openai:http://127.0.0.1:{port}"
+
+
+@pytest.fixture
+def scene(tmp_path):
+    graph = tmp_path / "graph.json"
+    graph.write_text(json.dumps(tiny_scene()), encoding="utf-8")
+    script = tmp_path / "script.txt"
+    script.write_text("[Walk] <fridge> (10)\n", encoding="utf-8")
+    return graph, script
+
+
+# --------------------------------------------------------------------------- decoding, depth, size
+
+
+def test_non_utf8_graph_script_and_jobs_are_one_line(tmp_path, scene):
+    graph, script = scene
+    bad = tmp_path / "bad.bin"
+    bad.write_bytes(BAD_BYTES)
+    one_error_line(lhref("household", "exec", "--graph", bad, "--script", script), str(bad), "not UTF-8", "line 2")
+    one_error_line(lhref("household", "exec", "--graph", graph, "--script", bad), str(bad), "not UTF-8")
+    one_error_line(lhref("household", "exec", "--jobs", bad), str(bad), "not UTF-8")
+
+
+def test_deeply_nested_graph_is_one_line(tmp_path, scene):
+    _, script = scene
+    deep = tmp_path / "deep.json"
+    deep.write_text("[" * 100_000 + "]" * 100_000, encoding="utf-8")
+    one_error_line(lhref("household", "exec", "--graph", deep, "--script", script), str(deep), "nested deeper")
+
+
+def test_huge_integers_in_a_graph_and_a_script_are_one_line(tmp_path, scene):
+    graph, _ = scene
+    huge = "9" * 5000
+    script = tmp_path / "huge.txt"
+    script.write_text(f"[Walk] <fridge> ({huge})\n", encoding="utf-8")
+    one_error_line(lhref("household", "exec", "--graph", graph, "--script", script), str(script), "line 1")
+    big_graph = tmp_path / "big.json"
+    big_graph.write_text('{"nodes": [{"id": ' + huge + '}], "edges": []}', encoding="utf-8")
+    one_error_line(lhref("household", "exec", "--graph", big_graph, "--script", script), str(big_graph), "digits")
+
+
+def test_a_job_whose_graph_is_a_number_opens_no_file_descriptor(tmp_path):
+    jobs = tmp_path / "jobs.jsonl"
+    jobs.write_text('{"graph": 5, "script": "x"}\n', encoding="utf-8")
+    one_error_line(lhref("household", "exec", "--jobs", jobs), str(jobs), "line 1", "two strings")
+
+
+def test_malformed_task_files_under_fixtures_are_one_line(tmp_path):
+    import shutil
+    fixtures = tmp_path / "fixtures"
+    shutil.copytree(ROOT / "fixtures" / "tasks", fixtures / "tasks")
+    shutil.copytree(ROOT / "fixtures" / "expert", fixtures / "expert")
+    (fixtures / "tasks" / "novel_scene-simple.jsonl").write_text("{not json\n", encoding="utf-8")
+    line = one_error_line(lhref("household", "stats", "--fixtures", fixtures), "novel_scene-simple.jsonl")
+    assert "not a task file" in line
+    (fixtures / "tasks" / "base-hard.jsonl").write_bytes(BAD_BYTES)
+    one_error_line(lhref("household", "show", "--split", "base", "--difficulty", "hard", "--task", "0",
+                         "--fixtures", fixtures), "base-hard.jsonl")
+
+
+def test_non_utf8_and_deep_golden_inputs_are_one_line():
+    one_error_line(lhref("golden", "run", "costs.norm", stdin=b'{"x": 1.0}\n\xff\n'), "stdin line 2", "not UTF-8")
+    one_error_line(lhref("golden", "run", "costs.norm", stdin=b"[" * 100_000 + b"]" * 100_000 + b"\n"),
+                   "stdin line 1", "nested deeper")
+    one_error_line(lhref("golden", "run", "costs.norm", stdin=b'{"x": ' + b"7" * 5000 + b"}\n"),
+                   "stdin line 1", "digits")
+
+
+def test_broken_golden_case_files_are_failures_of_the_check_not_crashes(tmp_path):
+    suite = tmp_path / "costs.norm"
+    suite.mkdir()
+    (suite / "a.json").write_bytes(b'{"x": "\xff"}')
+    (suite / "b.json").write_text("[" * 100_000 + "]" * 100_000, encoding="utf-8")
+    (suite / "c.json").write_text('{"x": ' + "1" * 5000 + "}", encoding="utf-8")
+    proc = lhref("golden", "check", tmp_path)
+    out = proc.stdout.decode()
+    assert proc.returncode == 1 and b"Traceback" not in proc.stderr
+    assert "a.json: not UTF-8" in out and "b.json: not valid JSON: nested too deeply" in out and "c.json" in out
+
+
+def test_non_utf8_recording_is_one_line(tmp_path):
+    recording = tmp_path / "r.jsonl"
+    recording.write_bytes(b'{"key": "\xff"}\n')
+    one_error_line(lhref("dahlia", "--task", "A", "--llm", f"replay:{recording}"), str(recording), "not UTF-8")
+    one_error_line(lhref("tta", "--llm", f"replay:{recording}"), str(recording), "not UTF-8")
+
+
+def test_sandbox_run_on_an_endless_device_is_one_line():
+    one_error_line(lhref("sandbox", "run", "/dev/zero", "--task", "A"), "/dev/zero", "larger than")
+
+
+def test_manifest_that_is_a_list_or_lacks_command_is_one_line(tmp_path, monkeypatch, capsys):
+    from reference.cli import main
+    from reference.commands import fixtures
+
+    monkeypatch.setattr(fixtures, "RECORDED", tmp_path)
+    for text, fragment in (("[]", "must be a JSON object"), ('{"demo": {"file": "demo.jsonl"}}', "'stub'"),
+                           ('{"demo": {"file": "d.jsonl", "stub": "household", "output_sha256": "x"}}', "'command'")):
+        (tmp_path / "MANIFEST.json").write_text(text, encoding="utf-8")
+        assert main(["fixtures", "verify"]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and err.startswith("lhref: error: ") and fragment in err
+    (tmp_path / "MANIFEST.json").write_bytes(b"{\xff}")
+    assert main(["fixtures", "verify"]) == 2
+    assert "not UTF-8" in capsys.readouterr().err
+
+
+# --------------------------------------------------------------------------- collaborators that fail
+
+
+@pytest.mark.parametrize("argv", [
+    ("dahlia", "--task", "A"),
+    ("kitchen", "run", "--task", "kettle"),
+    ("bench", "table3", "--seeds", "1", "--tasks", "A", "--variants", "full"),
+    ("bench", "table4", "--seeds", "1", "--tasks", "G1", "--variants", "cap"),
+    ("bench", "table5", "--seeds", "1", "--tasks", "kettle"),
+    ("bench", "table1", "--seeds", "1", "--limit", "1"),
+    ("bench", "table2", "--seeds", "1", "--limit", "1"),
+    ("tta", "--task", "0"),
+], ids=lambda a: " ".join(a[:2]))
+def test_a_dead_server_or_a_replay_miss_ends_the_command_with_one_line(tmp_path, argv):
+    one_error_line(lhref(*argv, "--llm", dead_url(), "--model", "m"), "the LLM failed", "connection refused")
+    empty = tmp_path / "empty.jsonl"
+    empty.write_text("", encoding="utf-8")
+    one_error_line(lhref(*argv, "--llm", f"replay:{empty}"), "the LLM failed", "replay miss")
+
+
+def test_model_and_key_variable_are_not_silently_ignored():
+    one_error_line(lhref("dahlia", "--task", "A", "--model", "gpt"), "--model", "applies only to --llm openai")
+    one_error_line(lhref("dahlia", "--task", "A", "--api-key-env", "X"), "--api-key-env", "applies only")
+    one_error_line(lhref("dahlia", "--task", "A", "--llm", "openai:http://127.0.0.1:1", "--model", "m",
+                         "--api-key-env", "LHREF_SURELY_UNSET_VARIABLE"), "LHREF_SURELY_UNSET_VARIABLE", "not set")
+
+
+def test_openai_base_url_gets_v1_only_when_it_has_no_path():
+    from reference.harness.llms import openai_base_url
+    from reference.llm import LLMError
+
+    assert openai_base_url("http://127.0.0.1:8080") == "http://127.0.0.1:8080/v1"
+    assert openai_base_url("http://127.0.0.1:8080/") == "http://127.0.0.1:8080/v1"
+    assert openai_base_url("http://127.0.0.1:8000/v1") == "http://127.0.0.1:8000/v1"
+    assert openai_base_url("https://api.example.com/v1/") == "https://api.example.com/v1"
+    assert openai_base_url("http://host/api/openai/v1") == "http://host/api/openai/v1"
+    with pytest.raises(LLMError, match="http:// or https://"):
+        openai_base_url("127.0.0.1:8080")
+
+
+def test_demo_dot_works_without_fig2(tmp_path):
+    dot = tmp_path / "demo.dot"
+    proc = lhref("demo", "--dot", dot)
+    assert proc.returncode == 0, proc.stderr
+    text = dot.read_text(encoding="utf-8")
+    assert text.startswith("digraph task_tree {") and "(root)" in text and "visit 1: [0]" in text
+
+
+# --------------------------------------------------------------------------- outputs and bounds, before any work
+
+
+def test_output_paths_are_checked_before_the_work(tmp_path):
+    missing = tmp_path / "nodir" / "x"
+    one_error_line(lhref("tta", "--record", missing), "no such directory")
+    one_error_line(lhref("tta", "--trace", missing), "no such directory")
+    one_error_line(lhref("demo", "--svg", missing), "no such directory")
+    one_error_line(lhref("bench", "brittleness", "--svg", missing, "--limit", "1", "--seeds", "1"), "no such directory")
+    one_error_line(lhref("dahlia", "--task", "A", "--render", tmp_path / "nodir" / "deeper"), "no such directory")
+    one_error_line(lhref("household", "export", "--split", "base", "--difficulty", "hard", "--task", "0",
+                         "--out", missing), "no such directory")
+    one_error_line(lhref("golden", "regen", "--out", tmp_path / "nodir" / "g"), "no such directory")
+
+
+def test_record_and_trace_must_be_different_files(tmp_path):
+    same = tmp_path / "same.json"
+    one_error_line(lhref("tta", "--record", same, "--trace", same), "--record and --trace", "same file")
+    assert not same.exists()
+
+
+def test_counts_are_checked_against_the_split():
+    one_error_line(lhref("bench", "overhead", "--tasks", "100000"), "--tasks must be in 1..850")
+    one_error_line(lhref("tta", "--task", "100000"), "out of range", "training")
+    one_error_line(lhref("tta", "--split", "scaling"), "goals_1 .. goals_6")
+
+
+def test_workers_are_capped_at_the_cpu_count(capsys):
+    from reference.harness.bounds import cap_workers, cpu_count
+
+    assert cap_workers(1) == 1
+    assert cap_workers(100_000) == cpu_count()
+    assert f"capped at {cpu_count()}" in capsys.readouterr().err
+
+
+def test_one_action_is_singular():
+    from reference.commands.dahlia import plural
+
+    assert plural(1, "action") == "1 action" and plural(0, "action") == "0 actions" and plural(3, "LLM call") == \
+        "3 LLM calls"
+
+
+# --------------------------------------------------------------------------- interrupts
+
+
+def start(*args, cwd=None) -> subprocess.Popen:
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    return subprocess.Popen([sys.executable, "-m", "reference", *map(str, args)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, cwd=cwd or ROOT, env=env)
+
+
+def interrupt(proc: subprocess.Popen, after: float) -> tuple[int, str, float]:
+    """SIGINT after ``after`` seconds; (exit status, stderr, seconds from the signal to the exit)."""
+    time.sleep(after)
+    assert proc.poll() is None, "the command ended before the interrupt: make it longer"
+    proc.send_signal(signal.SIGINT)
+    sent = time.monotonic()
+    _, err = proc.communicate(timeout=60)
+    return proc.returncode, err.decode("utf-8", "replace"), time.monotonic() - sent
+
+
+def snapshot(folder: Path) -> dict:
+    return {p.relative_to(folder): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+def test_ctrl_c_during_tta_leaves_the_recording_and_trace_byte_identical(tmp_path):
+    record, trace = tmp_path / "calls.jsonl", tmp_path / "trace.json"
+    record.write_bytes(b"old recording\n")
+    trace.write_bytes(b"old trace\n")
+    before = snapshot(tmp_path)
+    status, err, _ = interrupt(start("tta", "--task", "3", "--record", record, "--trace", trace), after=2.0)
+    assert status == 130 and err.strip().splitlines()[-1] == "lhref: interrupted" and "Traceback" not in err
+    assert snapshot(tmp_path) == before  # no partial output, no temporary file left behind
+
+
+def test_ctrl_c_during_golden_regen_leaves_the_folder_as_it_was(tmp_path):
+    import shutil
+    out = tmp_path / "golden"
+    shutil.copytree(ROOT / "fixtures" / "golden", out)
+    (out / "costs.norm" / "000-extra.json").write_text("stale\n", encoding="utf-8")
+    before = snapshot(out)
+    status, err, _ = interrupt(start("golden", "regen", "--out", out), after=3.0)
+    assert status == 130 and "lhref: interrupted" in err and "Traceback" not in err
+    assert snapshot(out) == before and sorted(p.name for p in tmp_path.iterdir()) == ["golden"]
+
+
+def test_ctrl_c_during_fixtures_record_keeps_the_committed_recording(tmp_path):
+    import shutil
+    recorded = tmp_path / "recorded"
+    shutil.copytree(ROOT / "fixtures" / "recorded", recorded)
+    before = snapshot(recorded)
+    code = ("import sys; from pathlib import Path; from reference.commands import fixtures; "
+            f"fixtures.RECORDED = Path({str(recorded)!r}); from reference.cli import main; "
+            "sys.exit(main(['fixtures', 'record', '--only', 'tta-base-hard-0003']))")
+    proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT,
+                            env={**os.environ, "PYTHONPATH": str(ROOT)})
+    status, err, _ = interrupt(proc, after=2.0)
+    assert status == 130 and "lhref: interrupted" in err and "Traceback" not in err
+    assert snapshot(recorded) == before
+
+
+def test_fixtures_verify_stops_on_ctrl_c_within_a_second():
+    status, err, seconds = interrupt(start("fixtures", "verify"), after=4.0)
+    assert status == 130 and err.strip().splitlines()[-1] == "lhref: interrupted" and "DRIFT" not in err
+    assert seconds < 1.0, seconds
+
+
+def test_an_interrupted_staged_folder_leaves_the_destination_untouched(tmp_path):
+    from reference.harness.files import StagedDir
+
+    final = tmp_path / "render"
+    final.mkdir()
+    (final / "keep.png").write_bytes(b"keep")
+    with pytest.raises(KeyboardInterrupt):
+        with StagedDir(final) as work:
+            (work / "episode-1-before.png").write_bytes(b"new")
+            raise KeyboardInterrupt
+    assert snapshot(tmp_path) == {Path("render/keep.png"): b"keep"}
+    with StagedDir(final) as work:
+        (work / "episode-1-before.png").write_bytes(b"new")
+    assert snapshot(final) == {Path("keep.png"): b"keep", Path("episode-1-before.png"): b"new"}
