@@ -21,6 +21,8 @@ from pathlib import Path
 
 from reference.llm import LLM, LLMError, LLMRequest, LLMResponse
 
+MAX_RECORDING_BYTES = 256 * 1024 * 1024  # a recording is read whole; a device or runaway file is refused
+
 
 def record_line(request: LLMRequest, response: LLMResponse) -> str:
     return json.dumps({"key": request.key(), "request": request.to_json(), "response": {"texts": list(response.texts)}},
@@ -52,9 +54,12 @@ def parse_records(lines: Iterable[str], source: str) -> list[tuple[LLMRequest, L
 def load_records(path: Path) -> list[tuple[LLMRequest, LLMResponse]]:
     path = Path(path)
     try:
-        data = path.read_bytes()
+        with path.open("rb") as handle:
+            data = handle.read(MAX_RECORDING_BYTES + 1)
     except OSError as exc:
         raise LLMError(f"cannot read recording {path}: {exc.strerror or exc}") from None
+    if len(data) > MAX_RECORDING_BYTES:
+        raise LLMError(f"recording {path} is larger than {MAX_RECORDING_BYTES} bytes")
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:

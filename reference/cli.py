@@ -27,8 +27,25 @@ def _command_modules():
     return [importlib.import_module(f"{commands.__name__}.{name}") for name in names]
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """argparse with the one error path: a usage mistake is one `lhref: error:` line (exit 2), like any other."""
+
+    def error(self, message: str):
+        command = self.prog.removeprefix("lhref").strip()
+        flag, _, rest = message.removeprefix("argument ").partition(": ")
+        if message.startswith("argument ") and rest.startswith(flag.split("/")[-1]):  # "--seed must be ..."
+            message = rest
+        where = f"{command}: " if command else ""
+        print(f"lhref: error: {where}{message} (see `{self.prog} --help`)", file=sys.stderr)
+        raise UsageError(message)
+
+
+class UsageError(Exception):
+    """A command line argparse refused; already printed as one line."""
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="lhref",
         description="Reference implementation of TTA* and DAHLIA: algorithms, worlds, golden vectors, benchmarks.",
     )
@@ -59,7 +76,10 @@ def main(argv: list[str] | None = None) -> int:
     """
     global _depth
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except UsageError:
+        return EXIT_BAD_INPUT
     _depth += 1
     try:
         status = int(args.handler(args) or 0)

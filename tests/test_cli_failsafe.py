@@ -318,3 +318,14 @@ def test_an_interrupted_staged_folder_leaves_the_destination_untouched(tmp_path)
     with StagedDir(final) as work:
         (work / "episode-1-before.png").write_bytes(b"new")
     assert snapshot(final) == {Path("keep.png"): b"keep", Path("episode-1-before.png"): b"new"}
+
+
+def test_usage_mistakes_and_huge_numbers_on_the_command_line_are_one_line():
+    one_error_line(lhref("tta", "--seed", "9" * 5000), "tta: argument --seed", "at most")
+    one_error_line(lhref("dahlia", "--task", "A", "--seed", str(2 ** 63)), "outside")
+    one_error_line(lhref("tta", "--no-such-flag"), "unrecognized arguments")
+    one_error_line(lhref("bench", "table1", "--seeds", "x"), "bench table1", "invalid")
+
+
+def test_a_recording_that_never_ends_is_refused():
+    one_error_line(lhref("dahlia", "--task", "A", "--llm", "replay:/dev/zero"), "/dev/zero", "larger than")

@@ -7,6 +7,8 @@ import statistics
 import sys
 import time
 
+from reference.harness import files
+
 
 def register(sub) -> None:
     """No top-level command; this module only adds benchmarks."""
@@ -17,7 +19,7 @@ def register_bench(bench) -> None:
                               description="Runs TTA* on hard Base tasks with the scripted LLM, times the LLM calls "
                                           "apart, and reports the median over episodes of (episode time - LLM time) "
                                           "/ LLM calls. Target: at most 1 ms on 2 cores.")
-    parser.add_argument("--tasks", type=int, default=30,
+    parser.add_argument("--tasks", type=files.int_arg, default=30,
                         help="number of hard Base tasks, the first N of the split (default 30)")
     parser.add_argument("--json", action="store_true", help='print {"median_ms_per_llm_call": x, ...}')
     parser.set_defaults(handler=_overhead)

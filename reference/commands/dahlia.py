@@ -40,9 +40,9 @@ def register(subparsers) -> None:
                                 description="DAHLIA Sec. III: code plan -> sandbox -> reporter -> feedback, until the "
                                             "reporter confirms success or the episode limit.")
     run.add_argument("--task", required=True, help="task label (required): A-J (seen) or G1-G10 (unseen)")
-    run.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")
+    run.add_argument("--seed", type=files.seed_arg, default=0, help="episode seed (default 0)")
     run.add_argument("--variant", default="full", choices=sorted(dahlia.VARIANTS), help="framework (default full)")
-    run.add_argument("--max-episodes", type=int, default=dahlia.Config.max_episodes,
+    run.add_argument("--max-episodes", type=files.int_arg, default=dahlia.Config.max_episodes,
                      help=f"most planner/reporter episodes before giving up (default {dahlia.Config.max_episodes}; "
                           "open-loop variants run one)")
     _add_llm_flags(run)
@@ -60,7 +60,7 @@ def register(subparsers) -> None:
                                       "DAHLIA Table I only (no LMPs). Exits 0 whatever the plan did.")
     plan.add_argument("plan", help="the plan file (Python source)")
     plan.add_argument("--task", required=True, help="task label (required): A-J or G1-G10")
-    plan.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")
+    plan.add_argument("--seed", type=files.seed_arg, default=0, help="episode seed (default 0)")
     plan.add_argument("--json", action="store_true", help="print one JSON object")
     plan.set_defaults(handler=_sandbox_run)
 
@@ -70,7 +70,7 @@ def register_bench(bench_subparsers) -> None:
         bench = bench_subparsers.add_parser(name, help=f"DAHLIA Table {table}: SR per task and framework",
                                             description=f"Success rate over seeds 0..N-1 for each task of DAHLIA "
                                                         f"Table {table} and each framework, scored on the final state.")
-        bench.add_argument("--seeds", type=int, default=50, help="seeds per task (default 50)")
+        bench.add_argument("--seeds", type=files.int_arg, default=50, help="seeds per task (default 50)")
         bench.add_argument("--variants", default=",".join(BENCH_ORDER),
                            help=f"comma-separated frameworks (default {','.join(BENCH_ORDER)})")
         bench.add_argument("--tasks", default=",".join(tasks), help=f"comma-separated tasks (default {','.join(tasks)})")
@@ -82,7 +82,7 @@ def register_bench(bench_subparsers) -> None:
         description="Grid search of one multiplier per seen task family on the scripted LLM's (concept, geometry) "
                     "rates so that CaP's SR on A-J is nearest DAHLIA Table III. Prints the rates to paste into "
                     "llm_stub/tabletop.py CALIBRATED; uses CaP and A-J only (docs/llm-stub.md, tabletop card).")
-    calibrate.add_argument("--seeds", type=int, default=50, help="seeds per task (default 50)")
+    calibrate.add_argument("--seeds", type=files.int_arg, default=50, help="seeds per task (default 50)")
     calibrate.set_defaults(handler=_calibrate)
 
 

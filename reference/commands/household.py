@@ -33,7 +33,7 @@ def register(subparsers) -> None:
     run.add_argument("--graph", help="scene-graph JSON file ({nodes, edges}), e.g. from `lhref household export`")
     run.add_argument("--script", help="script file, one '[Action] <name> (id)' per line (UTF-8)")
     run.add_argument("--jobs", help="JSON Lines file of {\"graph\": path, \"script\": path}; one result per line")
-    run.add_argument("--char-id", type=int, default=None, help="acting character node id (default: class 'character')")
+    run.add_argument("--char-id", type=files.int_arg, default=None, help="acting character node id (default: class 'character')")
     run.add_argument("--keep-going", action="store_true", help="continue after a failing line (it changes nothing)")
     run.add_argument("--summary", action="store_true",
                      help="print a short account per script (each line ok or FAIL, with the reason) instead of "
@@ -51,7 +51,7 @@ def register(subparsers) -> None:
     show.add_argument("--split", required=True, help="split (required): base, novel_scene, novel_object, "
                                                      "novel_task, novel_composition, scaling or training")
     show.add_argument("--difficulty", required=True, help="simple or hard (required; scaling: goals_1 .. goals_6)")
-    show.add_argument("--task", type=int, required=True, help="task index within the split (required)")
+    show.add_argument("--task", type=files.int_arg, required=True, help="task index within the split (required)")
     show.add_argument("--json", action="store_true", help="print one JSON object")
     show.add_argument("--fixtures", default=None, help="fixtures directory (default: the repository's)")
     show.set_defaults(handler=cmd_show)
@@ -65,7 +65,7 @@ def register(subparsers) -> None:
     export.add_argument("--split", required=True, help="split (required): base, novel_scene, novel_object, "
                                                        "novel_task, novel_composition, scaling or training")
     export.add_argument("--difficulty", required=True, help="simple or hard (required; scaling: goals_1 .. goals_6)")
-    export.add_argument("--task", type=int, required=True, help="task index within the split (required)")
+    export.add_argument("--task", type=files.int_arg, required=True, help="task index within the split (required)")
     export.add_argument("--out", required=True, help="JSON file to write (required; written whole or not at all)")
     export.add_argument("--fixtures", default=None, help="fixtures directory (default: the repository's)")
     export.set_defaults(handler=cmd_export)
@@ -83,8 +83,8 @@ def register_bench(bench_subparsers) -> None:
         description="Time our world against VirtualHome's evolving_graph on the virtualhome-eval program set "
                     "(needs the interop extra: virtualhome-eval and networkx).")
     bench.add_argument("--json", action="store_true", help="print {programs, ours_seconds, evolving_graph_seconds}")
-    bench.add_argument("--limit", type=int, default=None, help="only the first N programs")
-    bench.add_argument("--repeat", type=int, default=1, help="time each side N times and keep the best")
+    bench.add_argument("--limit", type=files.int_arg, default=None, help="only the first N programs")
+    bench.add_argument("--repeat", type=files.int_arg, default=1, help="time each side N times and keep the best")
     bench.set_defaults(handler=cmd_bench_world)
 
 

@@ -33,7 +33,7 @@ def register(subparsers) -> None:
                          description="DAHLIA Sec. III on a kitchen subtask; ground truth is scored after the loop.")
     _common(run)
     run.add_argument("--variant", default="full", choices=sorted(dahlia.VARIANTS), help="framework (default full)")
-    run.add_argument("--max-episodes", type=int, default=dahlia.Config.max_episodes,
+    run.add_argument("--max-episodes", type=files.int_arg, default=dahlia.Config.max_episodes,
                      help=f"most planner/reporter episodes before giving up (default {dahlia.Config.max_episodes})")
     from reference.harness.llms import add_llm_arguments
     add_llm_arguments(run)
@@ -47,7 +47,7 @@ KITCHEN_TASKS = CALVIN + FRANKA
 
 def _common(parser) -> None:
     parser.add_argument("--task", required=True, help="subtask (required): " + ", ".join(KITCHEN_TASKS))
-    parser.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")
+    parser.add_argument("--seed", type=files.seed_arg, default=0, help="episode seed (default 0)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
 
 

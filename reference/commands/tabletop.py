@@ -12,6 +12,7 @@ import sys
 import time
 
 from reference.commands import CommandError
+from reference.harness import files
 
 BENCH_SEEDS = 5
 
@@ -25,7 +26,7 @@ def register(subparsers) -> None:
                            description="Print the instruction, its parameters and the camera's structured view "
                                        "of TASK under SEED (--after-oracle: after the scripted oracle ran).")
     scene.add_argument("--task", required=True, help="task label (required): A-J or G1-G10")
-    scene.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")
+    scene.add_argument("--seed", type=files.seed_arg, default=0, help="episode seed (default 0)")
     scene.add_argument("--after-oracle", action="store_true", help="show the scene after the oracle")
     scene.add_argument("--json", action="store_true", help="print machine-readable JSON")
     scene.set_defaults(handler=_scene)
@@ -34,7 +35,7 @@ def register(subparsers) -> None:
                             description="Write the initial scene of TASK under SEED as a PNG "
                                         "(--after-oracle: the scene after the scripted oracle ran).")
     render.add_argument("--task", required=True, help="task label (required): A-J or G1-G10")
-    render.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")
+    render.add_argument("--seed", type=files.seed_arg, default=0, help="episode seed (default 0)")
     render.add_argument("--out", required=True, help="PNG file to write (required); a labelled SVG (legend of names "
                                                                    "and ids, stack levels, the task) goes beside it")
     render.add_argument("--after-oracle", action="store_true", help="render the final scene after the oracle")
@@ -44,7 +45,7 @@ def register(subparsers) -> None:
                             description="Run the scripted oracle of each task on seeds 0..N-1 and print the "
                                         "success rate and the final state hash of every seed.")
     oracle.add_argument("--tasks", default="all", help="'all' (the default) or a comma-separated list such as A,B,G1")
-    oracle.add_argument("--seeds", type=int, default=50, help="number of seeds per task (default 50)")
+    oracle.add_argument("--seeds", type=files.int_arg, default=50, help="number of seeds per task (default 50)")
     oracle.add_argument("--json", action="store_true", help="print machine-readable JSON")
     oracle.set_defaults(handler=_oracle)
 
@@ -110,7 +111,6 @@ def write_render(out, make_env, title: str) -> None:
     """The PNG at ``out`` (what the reporter sees) and a labelled SVG beside it (for people)."""
     from pathlib import Path
 
-    from reference.harness import files
     from reference.scene_svg import render_scene_svg
 
     out = Path(out)

@@ -21,7 +21,7 @@ def register(sub) -> None:
                     "to the world that were executable), LLM calls, prompt chars (characters of every prompt "
                     "sent, a proxy for tokens).")
     add_task_arguments(parser)
-    parser.add_argument("--seed", type=int, default=0, help="episode seed, passed to every LLM request (default 0)")
+    parser.add_argument("--seed", type=files.seed_arg, default=0, help="episode seed, passed to every LLM request (default 0)")
     parser.add_argument("--embedding", default="hashgram-v1", choices=("hashgram-v1", "all-MiniLM-L6-v2"),
                         help="E(.) of the cost terms (default hashgram-v1; all-MiniLM-L6-v2 needs the 'embed' extra)")
     from reference.harness.llms import add_llm_arguments
@@ -38,7 +38,7 @@ def add_task_arguments(parser, default_split: str = "base") -> None:
                         help=f"task split: {SPLITS} (default {default_split})")
     parser.add_argument("--difficulty", default="hard",
                         help="simple or hard (default hard); the scaling split takes goals_1 .. goals_6")
-    parser.add_argument("--task", type=int, default=0, help="task index within the split (default 0)")
+    parser.add_argument("--task", type=files.int_arg, default=0, help="task index within the split (default 0)")
 
 
 def add_svg_argument(parser) -> None:

@@ -126,6 +126,27 @@ def parse_int(text: str, where: str, low: int | None = None, high: int | None = 
     return value
 
 
+MAX_SEED = 2 ** 63 - 1  # a seed travels to LLM servers as a signed 64-bit integer
+
+
+def int_arg(text: str) -> int:
+    """argparse type: a decimal integer of at most 19 digits (a 64-bit value)."""
+    import argparse
+    try:
+        return parse_int(text, "value", -MAX_SEED - 1, MAX_SEED)
+    except InputError as exc:
+        raise argparse.ArgumentTypeError(str(exc).removeprefix("value: ")) from None
+
+
+def seed_arg(text: str) -> int:
+    """argparse type: a seed in 0 .. 2**63 - 1."""
+    import argparse
+    value = int_arg(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"--seed must be non-negative, got {value}")
+    return value
+
+
 # --------------------------------------------------------------------------- writing
 
 def check_output_path(path, what: str = "output file") -> Path:
