@@ -91,7 +91,8 @@ def render_tree_svg(root: Node, title: str, visits: dict[str, tuple[int, bool]],
         canvas.rect(MARGIN + x - w / 2, TOP + depth * ROW, w, BOX_H, rx=6, fill=fill, stroke="#333",
                     stroke_width=1.5 if visited else 1, stroke_dasharray="5,3" if inserted else None)
         canvas.text(MARGIN + x, TOP + depth * ROW + (16 if sub else 25), head, size=12, anchor="middle")
-        canvas.text(MARGIN + x, TOP + depth * ROW + 32, sub, size=11, anchor="middle", fill="#333")
+        if sub:
+            canvas.text(MARGIN + x, TOP + depth * ROW + 32, sub, size=11, anchor="middle", fill="#333")
     y = height - 22
     items = [(OK, None, "visited, succeeded"), (FAIL, None, "visited, failed"), (UNVISITED, None, "never entered"),
              ("white", "5,3", "inserted by Alg. 2 (alternative branch)")]

@@ -36,12 +36,19 @@ def _common(parser, seeds: int = 3) -> None:
     add_llm_arguments(parser)
 
 
+def _svg_option(parser) -> None:
+    parser.add_argument("--svg", default=None, help="also write a bar chart of SR per method and split "
+                                                    "(default: none)")
+
+
 def register_bench(bench) -> None:
     p = bench.add_parser("table1", help="TTA* Table I: tta, cot, progprompt, llm_mcts on every split")
     _common(p)
+    _svg_option(p)
     p.set_defaults(handler=_table1)
     p = bench.add_parser("table2", help="TTA* Table II: the ablations on hard Base")
     _common(p)
+    _svg_option(p)
     p.set_defaults(handler=_table2)
     p = bench.add_parser("brittleness", help="TTA* Fig. 3 / Eq. 10 per method, with an SVG bar chart")
     _common(p)
@@ -175,13 +182,30 @@ def _run(args, methods, splits) -> list[dict]:
 
 
 def _table1(args) -> int:
-    _print(_run(args, TABLE1_METHODS, TABLE1_SPLITS), args.json)
+    table = _run(args, TABLE1_METHODS, TABLE1_SPLITS)
+    _sr_chart(args, table, "TTA* Table I")
+    _print(table, args.json)
     return 0
 
 
 def _table2(args) -> int:
-    _print(_run(args, TABLE2_METHODS, (("base", "hard"),)), args.json)
+    table = _run(args, TABLE2_METHODS, (("base", "hard"),))
+    _sr_chart(args, table, "TTA* Table II (hard Base)")
+    _print(table, args.json)
     return 0
+
+
+def _sr_chart(args, table: list[dict], title: str) -> None:
+    """SR per (split, difficulty) group and method, when --svg asks for it."""
+    if not args.svg:
+        return
+    from reference.harness import files
+    from reference.harness.charts import grouped_bar_chart
+    groups = list(dict.fromkeys(f"{r['split']}/{r['difficulty']}" for r in table))
+    sr = {(r["method"], f"{r['split']}/{r['difficulty']}"): r["sr"] for r in table}
+    series = [(m, [sr.get((m, g)) for g in groups]) for m in dict.fromkeys(r["method"] for r in table)]
+    files.atomic_write_text(args.svg, grouped_bar_chart(groups, series, f"{title}: SR over {args.seeds} seed(s)",
+                                                        "success rate (%)", "split / difficulty"))
 
 
 def _calibration(args) -> int:

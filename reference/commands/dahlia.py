@@ -75,6 +75,8 @@ def register_bench(bench_subparsers) -> None:
                            help=f"comma-separated frameworks (default {','.join(BENCH_ORDER)})")
         bench.add_argument("--tasks", default=",".join(tasks), help=f"comma-separated tasks (default {','.join(tasks)})")
         bench.add_argument("--json", action="store_true", help="print machine-readable JSON")
+        bench.add_argument("--svg", metavar="FILE", help="also write a bar chart of SR per task and framework, the "
+                                                         "paper's figures beside ours (default: none)")
         _add_llm_flags(bench)
         bench.set_defaults(handler=_bench, table=name)
     calibrate = bench_subparsers.add_parser(
@@ -200,9 +202,20 @@ def _bench(args) -> int:
     all_tasks = TABLE3 + TABLE4
     tasks = _split(args.tasks, all_tasks, "task")
     variants = _split(args.variants, BENCH_ORDER, "variant")
+    if args.svg:
+        files.check_output_path(args.svg, "--svg file")
     make_llm(args.llm, args.model, None, args.api_key_env)  # a bad --llm is one line before anything runs
     factory = lambda: make_llm(args.llm, args.model, args.record, args.api_key_env)  # noqa: E731
     rates = bench_rates(tasks, variants, args.seeds, lambda line: print(line, file=sys.stderr), factory)
+    if args.svg:
+        from reference.harness.charts import grouped_bar_chart
+        series = []
+        for v in variants:
+            series += [(f"{v} (ours)", [rates[v][t] for t in tasks]),
+                       (f"{v} (paper)", [float(PAPER[v][all_tasks.index(t)]) for t in tasks])]
+        files.atomic_write_text(args.svg, grouped_bar_chart(
+            tasks, series, f"DAHLIA Table {'III' if args.table == 'table3' else 'IV'}: SR per task over "
+                           f"{args.seeds} seed(s), LLM {args.llm}", "success rate (%)", "task"))
     if args.json:
         print(json.dumps({"table": args.table, "seeds": args.seeds, "success_rate": rates,
                           "paper": {v: {t: PAPER[v][all_tasks.index(t)] for t in tasks} for v in variants}},

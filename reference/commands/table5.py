@@ -38,6 +38,8 @@ def register_bench(bench_subparsers) -> None:
     add_llm_arguments(bench)
     bench.add_argument("--json", action="store_true", help='print {"calvin": {task: {"planner_only": sr, "full": sr}}, '
                                                            '"franka_kitchen": {...}}')
+    bench.add_argument("--svg", metavar="FILE", help="also write a bar chart of SR per subtask, ours beside the "
+                                                     "paper's (default: none)")
     bench.set_defaults(handler=_table5)
     oracle = bench_subparsers.add_parser(
         "kitchen-oracle", help="SR of the scripted oracle skills on the Table V subtasks",
@@ -82,6 +84,9 @@ def table5_rates(tasks, seeds: int, progress=None, llm_factory=None) -> dict:
 def _table5(args) -> int:
     _check_seeds(args.seeds)
     tasks = _tasks(args.tasks)
+    from reference.harness import files
+    if args.svg:
+        files.check_output_path(args.svg, "--svg file")
     from reference.harness.tabletop import make_llm
     make_llm(args.llm, args.model, None, args.api_key_env)  # a bad --llm: one line before anything runs
     from reference.harness.llms import CheckedFactory
@@ -95,6 +100,15 @@ def _table5(args) -> int:
 
     rates = table5_rates(tasks, args.seeds, progress, factory)
     factory.check()
+    if args.svg:
+        from reference.harness.charts import grouped_bar_chart
+        cells = {task: cell for suite in rates.values() for task, cell in suite.items()}
+        names = list(cells)
+        series = [(f"{v} (ours)", [cells[t][k] for t in names]) for k, v in VARIANTS.items()]
+        series += [(f"{v} (paper)", [float(PAPER[t][i]) for t in names]) for i, v in enumerate(VARIANTS.values())]
+        files.atomic_write_text(args.svg, grouped_bar_chart(names, series, f"DAHLIA Table V: SR per subtask over "
+                                                                           f"{args.seeds} seed(s)",
+                                                            "success rate (%)", "subtask"))
     if args.json:
         print(json.dumps(rates, sort_keys=True))
         return 0

@@ -30,8 +30,9 @@ def _tick_label(value: float) -> str:
     return f"{value:g}" if abs(value) < 1e5 else f"{value:.2g}"
 
 
-def _frame(title: str, x_label: str, y_label: str, top: float) -> tuple[Canvas, callable, list[float]]:
-    canvas = Canvas(WIDTH, HEIGHT, title)
+def _frame(title: str, x_label: str, y_label: str, top: float,
+           width: float = WIDTH) -> tuple[Canvas, callable, list[float]]:
+    canvas = Canvas(width, HEIGHT, title)
     canvas.text(LEFT, 28, title, size=15, font_weight="bold")
     ticks = nice_ticks(top)
     plot_h = HEIGHT - TOP - BOTTOM
@@ -40,11 +41,11 @@ def _frame(title: str, x_label: str, y_label: str, top: float) -> tuple[Canvas, 
         return HEIGHT - BOTTOM - plot_h * value / ticks[-1]
 
     for tick in ticks:
-        canvas.line(LEFT - 5, y_of(tick), WIDTH - RIGHT, y_of(tick), stroke="#ddd" if tick else "black")
+        canvas.line(LEFT - 5, y_of(tick), width - RIGHT, y_of(tick), stroke="#ddd" if tick else "black")
         canvas.text(LEFT - 8, y_of(tick) + 4, _tick_label(tick), size=11, anchor="end")
     canvas.line(LEFT, TOP, LEFT, HEIGHT - BOTTOM)
-    canvas.line(LEFT, HEIGHT - BOTTOM, WIDTH - RIGHT, HEIGHT - BOTTOM)
-    canvas.text((LEFT + WIDTH - RIGHT) / 2, HEIGHT - 18, x_label, size=12, anchor="middle")
+    canvas.line(LEFT, HEIGHT - BOTTOM, width - RIGHT, HEIGHT - BOTTOM)
+    canvas.text((LEFT + width - RIGHT) / 2, HEIGHT - 18, x_label, size=12, anchor="middle")
     canvas.parts.append(f'<text x="18" y="{(TOP + HEIGHT - BOTTOM) / 2:.1f}" font-size="12" text-anchor="middle" '
                         f'font-family="DejaVu Sans, Helvetica, Arial, sans-serif" '
                         f'transform="rotate(-90 18 {(TOP + HEIGHT - BOTTOM) / 2:.1f})">{escape(y_label)}</text>')
@@ -52,7 +53,7 @@ def _frame(title: str, x_label: str, y_label: str, top: float) -> tuple[Canvas, 
 
 
 def _legend(canvas: Canvas, names: list[str], notes: dict[str, str] | None = None) -> None:
-    x, y = WIDTH - RIGHT + 16, TOP + 8
+    x, y = canvas.width - RIGHT + 16, TOP + 8
     canvas.text(x, y, "legend", size=11, font_weight="bold")
     for i, name in enumerate(names):
         y += 20
@@ -62,7 +63,7 @@ def _legend(canvas: Canvas, names: list[str], notes: dict[str, str] | None = Non
 
 def _all_zero_note(canvas: Canvas, values: list[float]) -> None:
     if all(v == 0 for v in values):
-        canvas.text((LEFT + WIDTH - RIGHT) / 2, (TOP + HEIGHT - BOTTOM) / 2, "every value is 0", size=14,
+        canvas.text((LEFT + canvas.width - RIGHT) / 2, (TOP + HEIGHT - BOTTOM) / 2, "every value is 0", size=14,
                     anchor="middle", fill="#a00")
 
 
@@ -104,6 +105,28 @@ def line_chart(series: list[tuple[str, list[float]]], xs: list[float], title: st
         canvas.polyline(points, colour, stroke_width=2)
         for px, py in points:
             canvas.circle(px, py, 3, fill=colour)
+    _all_zero_note(canvas, values)
+    _legend(canvas, [n for n, _ in series])
+    return canvas.render()
+
+
+def grouped_bar_chart(groups: list[str], series: list[tuple[str, list[float | None]]], title: str, y_label: str,
+                      x_label: str) -> str:
+    """Bars grouped by x category (a task, a split), one colour per series (a method), legend on the right;
+    a value that is None is left out (no bar)."""
+    per_group = max(14 * max(len(series), 1), max([text_width(g, 11) for g in groups] + [0.0]) + 10)
+    width = max(WIDTH, LEFT + RIGHT + per_group * len(groups))  # room for every bar and every label
+    values = [v for _, vs in series for v in vs if v is not None]
+    canvas, y_of, _ = _frame(title, x_label, y_label, max(values + [0.0]), width)
+    slot = (width - RIGHT - LEFT) / max(len(groups), 1)
+    bar = slot * 0.8 / max(len(series), 1)
+    for g, group in enumerate(groups):
+        for s, (_, vs) in enumerate(series):
+            if vs[g] is not None:
+                x = LEFT + g * slot + slot * 0.1 + s * bar
+                canvas.rect(x, y_of(vs[g]), bar * 0.9, y_of(0) - y_of(vs[g]), fill=PALETTE[s % len(PALETTE)])
+        size = min(11.0, 11.0 * slot / max(text_width(group, 11) + 4, 1))
+        canvas.text(LEFT + (g + 0.5) * slot, HEIGHT - BOTTOM + 16, group, size=size, anchor="middle")
     _all_zero_note(canvas, values)
     _legend(canvas, [n for n, _ in series])
     return canvas.render()

@@ -1,0 +1,72 @@
+"""The SVG pictures: well-formed, labelled, and saying what they show (task trees, charts, scenes)."""
+
+import json
+import xml.etree.ElementTree as ET
+
+from reference.cli import main
+from reference.harness.charts import bar_chart, grouped_bar_chart, line_chart, nice_ticks
+
+NS = "{http://www.w3.org/2000/svg}"
+
+
+def texts(svg: str) -> list[str]:
+    return [t.text or "" for t in ET.fromstring(svg).iter(f"{NS}text")]
+
+
+def count(tree: dict) -> int:
+    return 1 + sum(count(child) for child in tree["children"])
+
+
+def test_fig2_tree_svg_names_every_node_marks_visits_and_inserted_branches(tmp_path, capsys):
+    path = tmp_path / "fig2.svg"
+    assert main(["demo", "--fig2", "--svg", str(path)]) == 0
+    svg = path.read_text(encoding="utf-8")
+    labels = texts(svg)
+    assert labels[0] == "TTA* Fig. 2: Put the plate in the dishwasher."
+    assert "[0.0] Acquire(plate, fridge)" in labels and "visit 2: FAILED" in labels
+    assert [f"visit {i}" in " ".join(labels) for i in range(1, 8)] == [True] * 7
+    boxes = [r for r in ET.fromstring(svg).iter(f"{NS}rect") if r.get("rx") == "6"]
+    dashed = [r for r in boxes if r.get("stroke-dasharray")]
+    capsys.readouterr()
+    assert main(["demo", "--fig2", "--json"]) == 0
+    trace = json.loads(capsys.readouterr().out)
+    assert len(dashed) == count(trace["expanded"]) - count(trace["constructed"]) == 14  # Alg. 2's inserted nodes
+    assert "inserted by Alg. 2 (alternative branch)" in labels
+
+
+def test_tta_tree_svg_folds_unvisited_branches(tmp_path, capsys):
+    path = tmp_path / "tree.svg"
+    assert main(["tta", "--task", "3", "--svg", str(path)]) == 0
+    labels = texts(path.read_text(encoding="utf-8"))
+    assert labels[0].startswith("TTA* on base/hard/0003") and any("folded" in t for t in labels)
+
+
+def test_charts_have_title_axes_ticks_and_legend_and_all_zero_says_so():
+    svg = bar_chart([("tta", 10.0), ("cot", None)], "Brittleness", "brittleness (%)")
+    labels = texts(svg)
+    assert labels[0] == "Brittleness" and "brittleness (%)" in labels and "method" in labels
+    assert {"0", "2", "4", "6", "8", "10"} <= set(labels) and "legend" in labels and "undefined" in labels
+    zero = texts(bar_chart([("tta", 0.0), ("cot", 0.0)], "All zero", "SR (%)"))
+    assert "every value is 0" in zero and "0" in zero and "1" in zero  # the axes stay
+    line = texts(line_chart([("tta", [1.0, 3.0])], [1, 2], "Calls", "LLM calls", "goals"))
+    assert "goals" in line and "LLM calls" in line and "tta" in line
+    grouped = texts(grouped_bar_chart(["A", "B"], [("full", [50.0, None])], "Table", "SR (%)", "task"))
+    assert "A" in grouped and "B" in grouped and "full" in grouped
+    assert nice_ticks(37) == [0, 10, 20, 30, 40] and nice_ticks(0) == [0.0, 1.0]
+
+
+def test_scene_svg_has_a_legend_of_ids_and_names_stack_levels_and_the_task(tmp_path, capsys):
+    png = tmp_path / "scene.png"
+    assert main(["tabletop", "render", "--task", "A", "--seed", "3", "--after-oracle", "--out", str(png)]) == 0
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    labels = texts((tmp_path / "scene.svg").read_text(encoding="utf-8"))
+    assert "task: Stack all blocks in the pink zone." in labels
+    assert any(t.startswith(" 7  small orange block with obj_id 7; level 4") for t in labels)
+    assert ["L4: 7", "L3: 6", "L2: 5", "L1: 4", "L0: 3"] == [t for t in labels if t.startswith("L") and ": " in t]
+
+
+def test_table_svg_charts_are_written(tmp_path, capsys):
+    path = tmp_path / "t3.svg"
+    assert main(["bench", "table3", "--seeds", "1", "--tasks", "A,B", "--variants", "cap", "--svg", str(path)]) == 0
+    labels = texts(path.read_text(encoding="utf-8"))
+    assert labels[0].startswith("DAHLIA Table III") and "cap (ours)" in labels and "cap (paper)" in labels
