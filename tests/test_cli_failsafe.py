@@ -329,3 +329,19 @@ def test_usage_mistakes_and_huge_numbers_on_the_command_line_are_one_line():
 
 def test_a_recording_that_never_ends_is_refused():
     one_error_line(lhref("dahlia", "--task", "A", "--llm", "replay:/dev/zero"), "/dev/zero", "larger than")
+
+
+@pytest.mark.parametrize("argv", [("dahlia", "--task", "A"), ("kitchen", "run", "--task", "kettle")],
+                         ids=lambda a: a[0])
+def test_ctrl_c_while_waiting_for_a_silent_server_leaves_the_render_folder_as_it_was(tmp_path, argv):
+    with socket.socket() as server:  # accepts the connection (backlog) and never answers
+        server.bind(("127.0.0.1", 0))
+        server.listen(8)
+        url = f"openai:http://127.0.0.1:{server.getsockname()[1]}"
+        render = tmp_path / "render"
+        render.mkdir()
+        (render / "episode-1-before.png").write_bytes(b"an earlier run's picture")
+        before = snapshot(tmp_path)
+        status, err, _ = interrupt(start(*argv, "--render", render, "--llm", url, "--model", "m"), after=3.0)
+    assert status == 130 and err.strip().splitlines()[-1] == "lhref: interrupted" and "Traceback" not in err
+    assert snapshot(tmp_path) == before and sorted(p.name for p in tmp_path.iterdir()) == ["render"]

@@ -31,7 +31,9 @@ def register(sub) -> None:
                     "merged into a task tree (Alg. 1), failure-prone Acquire nodes get alternative branches "
                     "(Alg. 2), and the tree is executed depth first with backtracking (Alg. 3), each subtask "
                     "solved by the LLM-proposal A* (Sec. III-B). With --fig2, the task-tree algorithms alone on "
-                    "the paper's Fig. 2 example, in a scripted world where the plate is on the table.")
+                    "the paper's Fig. 2 example, in a scripted world where the plate is on the table. Metrics: SR "
+                    "(goal reached), GCR (share of goal conditions met), Exec (share of the actions sent to the world "
+                    "that were executable), prompt chars (characters of every prompt sent).")
     parser.add_argument("--fig2", action="store_true", help="the Fig. 2 task-tree example alone (no world, no LLM)")
     from reference.harness.llms import add_llm_arguments
     add_llm_arguments(parser)
@@ -118,13 +120,15 @@ def _fig2(args) -> int:
         print(f"  {i}. " + " -> ".join(plan))
     print("\nTask tree (Alg. 1: identical prefixes merged):")
     print(render_ascii(construct(examples.PLANS)))
-    print(f"Failure-prone nodes (type {', '.join(examples.FAILURE_PRONE_TYPES)}): "
-          + ", ".join(f"{t.subtask} [{i}]" for t, i in zip(targets, target_ids)))
-    print("\nExpanded and executed tree (Alg. 2 + Alg. 3; [visit#] outcome, + marks an inserted branch):")
-    print(render_ascii(root, lambda node_id, node: _annotation(node, order, original)))
+    print(f"Failure-prone nodes (type {', '.join(examples.FAILURE_PRONE_TYPES)}; ids on the tree above, before "
+          "insertion shifts its siblings): "
+          + ", ".join(f"[{i}] {t.subtask}" for t, i in zip(targets, target_ids)))
+    print("\nExpanded and executed tree (Alg. 2 + Alg. 3; [node id], visit number and outcome; + marks an inserted "
+          "branch):")
+    print(render_ascii(root, lambda node_id, node: _annotation(node_id, node, order, original)))
     print("Visit order:")
     for i, (node, ok) in enumerate(zip(result.visits, result.outcomes), start=1):
-        print(f"  {i:2d}. {'ok  ' if ok else 'FAIL'} {node.subtask}  [{ids[id(node)]}]")
+        print(f"  visit {i:2d}: [{ids[id(node)]}] {'ok  ' if ok else 'FAIL'} {node.subtask}")
     print(f"\nStatus: {result.status.value}" + (
         f" (the plate was on the {examples.PLATE_LOCATION}; completed subtasks were kept across backtracks)"
         if result.status is Status.SUCCESS else ""))
@@ -151,12 +155,12 @@ def _walk(root):
         stack.extend(node.children())
 
 
-def _annotation(node, order, original) -> str:
+def _annotation(node_id: str, node, order, original) -> str:
     mark = "" if id(node) in original else "+ "
     if id(node) not in order:
-        return f"{mark}[  ] ---- "
+        return f"{mark}[{node_id}] not visited: "
     number, ok = order[id(node)]
-    return f"{mark}[{number:2d}] {'ok  ' if ok else 'FAIL'} "
+    return f"{mark}[{node_id}] visit {number} {'ok  ' if ok else 'FAIL'} "
 
 
 def _dot_label(node, order) -> str:

@@ -15,7 +15,7 @@ from reference.harness import files
 from worlds.household import GraphError, ScriptError, State
 from worlds.household.execute import run_lines
 from worlds.household.fixtures import (check_all, default_root, known_split, load_expert, load_tasks, split_names,
-                                       task_file, write_all)
+                                       render_all, task_file)
 from worlds.household.generate import build_scene
 from worlds.household.oracle import OracleError, solve
 from worlds.household.script import parse_line, script_lines
@@ -292,7 +292,11 @@ def cmd_fixtures(args) -> int:
         for rel in differing:
             print(f"differs: {rel}", file=sys.stderr)
         return 1 if differing else 0
-    for path in write_all(root):
+    rendered = sorted(render_all().items())  # everything generated before the first file is replaced
+    for rel, text in rendered:
+        path = root / rel
+        path.parent.mkdir(parents=True, exist_ok=True)
+        files.atomic_write_text(path, text)
         print(path)
     return 0
 
