@@ -29,6 +29,7 @@ from reference.dahlia_report import Report, ReportError, parse_report, render_fe
 from reference.llm import LLM, LLMError, LLMRequest, Message, chat
 from reference.rng import seeded_rng
 from reference.sandbox import Budgets, run_plan, undefined_names
+from reference.sandbox_llm import PlanLLMMeter
 
 
 class DahliaWorld(Protocol):
@@ -311,7 +312,7 @@ def run_dahlia(world: DahliaWorld, interface: PlanInterface, llm: LLM, variant: 
     Open-loop variants (planner-only, CaP) run one episode and still record the reporter's view.
     ``arranged`` gives the prompt's (title, text) examples directly (the golden vectors do).
     Whatever the LLM writes, this returns: a bad plan is a failed episode with feedback."""
-    lmps = LMPs(llm, interface, config.seed)
+    lmps = LMPs(PlanLLMMeter(llm), interface, config.seed)  # the plan's LLM budget is counted on this meter
     doc = api_doc(interface, lmps.callables())
     arranged = list(arranged) if arranged is not None else arrange_examples(examples, variant, config.seed)
     callables = {**interface.callables, **lmps.callables()}
@@ -356,7 +357,7 @@ def _execute(code: str, callables: dict, interface: PlanInterface, lmps: LMPs, d
     program = "\n\n".join(helpers + [code])
     try:
         outcome = run_plan(program, callables, set(interface.action_names), config.budgets,
-                           tuple(interface.error_types) + (LMPError,))
+                           tuple(interface.error_types) + (LMPError,), llm_meter=lmps.llm)
     except Exception as exc:  # a world callable broke outside its documented errors: still a failed episode
         return EpisodeRecord(number, code, helpers, "error", {"type": type(exc).__name__, "message": str(exc),
                                                               "line": None}, [], "", None, [])

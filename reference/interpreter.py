@@ -5,7 +5,15 @@ thing that touches plan values: every node costs one step, every value it builds
 is size-checked, every attribute is looked up in the (type, name) allowlist, and
 every call goes to a plan function, an allowlisted builtin or a provided
 callable. Plan-level exceptions are `PlanError`s; budget overruns are
-`BudgetExceeded`, which a plan's ``try`` never catches.
+`BudgetExceeded`, which a plan's ``try`` never catches: the first one is kept
+(`Interpreter.exhausted`) and every later step raises it again, and a ``finally``
+block does not run while a budget error (or any error that is not the plan's,
+such as MemoryError) unwinds, so no ``finally: continue`` or ``return`` resumes.
+
+Provided callables are reached through a channel (`Interpreter.channel`): a
+function (name, args, kwargs, line) -> reply that is, in the process sandbox,
+a message to the parent, which owns the world and the LLM
+(`reference.sandbox_host`).
 """
 
 from __future__ import annotations
@@ -16,6 +24,10 @@ import operator
 import re
 import time
 from collections.abc import Callable
+
+from reference.sandbox_values import Method, PlanSet
+
+MESSAGE_CHARS = 500  # a PlanError's message is cut to this (a KeyError of a huge key stays one short line)
 
 
 class BudgetExceeded(BaseException):
@@ -30,6 +42,8 @@ class PlanError(Exception):
     """An error of the plan: what Python would have raised, as (type name, message, line)."""
 
     def __init__(self, type_name: str, message: str, line: int | None, exception_type: type | None = None) -> None:
+        if len(message) > MESSAGE_CHARS:
+            message = message[:MESSAGE_CHARS - 3] + "..."
         super().__init__(message)
         self.type_name, self.message, self.line = type_name, message, line
         self.exception_type = exception_type or Exception
@@ -40,6 +54,9 @@ class MathNamespace:
 
     members = {name: getattr(math, name) for name in ("sqrt", "sin", "cos", "tan", "atan2", "hypot", "radians",
                                                       "degrees", "floor", "ceil", "pi", "isclose", "dist")}
+
+    def __repr__(self) -> str:
+        return "<module 'math'>"
 
 
 class _Break(Exception):
@@ -61,42 +78,36 @@ COMPARE = {ast.Eq: operator.eq, ast.NotEq: operator.ne, ast.Lt: operator.lt, ast
            ast.Gt: operator.gt, ast.GtE: operator.ge, ast.Is: operator.is_, ast.IsNot: operator.is_not,
            ast.In: lambda a, b: a in b, ast.NotIn: lambda a, b: a not in b}
 UNARY = {ast.USub: operator.neg, ast.UAdd: operator.pos, ast.Not: operator.not_}
-SIZED = (str, list, tuple, dict, set, range)
+SIZED = (str, list, tuple, dict, PlanSet, range)
+DICT_VIEWS = (type({}.keys()), type({}.items()))
 WORK_BUILTINS = ("sorted", "min", "max", "sum", "set", "dict", "list", "tuple", "any", "all", "str")
 
 
 class Provided:
-    """An API or LMP callable as a plan sees it: every call is counted, logged if it acts, and its typed errors become PlanErrors."""
+    """An API or LMP callable as a plan sees it: every call goes through the interpreter's channel (to the
+    parent process, which owns the callable), actions are counted, and the reply becomes a value, a PlanError
+    the plan may catch, or a budget error it cannot."""
 
-    def __init__(self, interpreter: Interpreter, name: str, function: Callable, is_action: bool) -> None:
-        self.interpreter, self.name, self.function, self.is_action = interpreter, name, function, is_action
+    def __init__(self, interpreter: Interpreter, name: str, is_action: bool) -> None:
+        self.interpreter, self.name, self.is_action = interpreter, name, is_action
+
+    def __repr__(self) -> str:
+        return f"<function {self.name}>"
 
     def __call__(self, *args: object, **kwargs: object) -> object:
         interp = self.interpreter
-        entry = None
         if self.is_action:
-            if len(interp.actions) >= interp.budgets.actions:
-                raise BudgetExceeded("ActionBudgetExceeded", f"the plan called more than {interp.budgets.actions} "
-                                     "actions", interp.line)
-            entry = {"call": self.name, "args": _plain(list(args)), "kwargs": _plain(kwargs), "line": interp.line,
-                     "ok": True}
-            interp.actions.append(entry)
-        try:
-            return self.function(*args, **kwargs)
-        except (BudgetExceeded, PlanError):
-            raise
-        except interp.error_types as exc:
-            if entry:
-                entry["ok"] = False
-            raise PlanError(type(exc).__name__, str(exc), interp.line, Exception) from None
-        except TypeError as exc:
-            if entry:
-                entry["ok"] = False
-            raise PlanError("TypeError", f"{self.name}(): {exc}", interp.line, TypeError) from None
-        except Exception as exc:  # a callable's own failure: still a clean result, never a crash of the run
-            if entry:
-                entry["ok"] = False
-            raise PlanError(type(exc).__name__, f"{self.name}() failed: {exc}", interp.line, Exception) from None
+            if interp.action_count >= interp.budgets.actions:
+                raise interp.exhaust("ActionBudgetExceeded", f"the plan called more than {interp.budgets.actions} "
+                                     "actions")
+            interp.action_count += 1
+        reply = interp.channel(self.name, list(args), kwargs, interp.line)
+        if reply[0] == "ret":
+            return reply[1]
+        if reply[0] == "budget":
+            raise interp.exhaust(reply[1], reply[2])
+        _, type_name, message, catch = reply
+        raise PlanError(type_name, message, interp.line, TypeError if catch == "TypeError" else Exception)
 
 
 class PlanFunction:
@@ -108,15 +119,32 @@ class PlanFunction:
     def __call__(self, *args: object, **kwargs: object) -> object:
         return self.interpreter.call_plan_function(self, list(args), kwargs, getattr(self.node, "lineno", None))
 
+    def __repr__(self) -> str:
+        return f"<function {self.name}>"
+
+
+class CapturedPrint:
+    """The plan's ``print``: whether called directly or passed as a value (a sort key), it writes to the capture."""
+
+    def __init__(self, interpreter: Interpreter) -> None:
+        self.interpreter = interpreter
+
+    def __call__(self, *args: object, **kwargs: object) -> None:
+        self.interpreter.print_values(args)
+
+    def __repr__(self) -> str:
+        return "<built-in function print>"
+
 
 class Interpreter:
     def __init__(self, budgets, methods: dict[type, frozenset[str]], builtins: dict[str, object],
-                 callables: dict[str, Callable], action_names: set[str], error_types: tuple[type, ...]) -> None:
-        self.budgets, self.methods, self.builtins = budgets, methods, builtins
-        self.error_types = error_types
-        self.callables = {name: Provided(self, name, fn, name in action_names) for name, fn in callables.items()}
-        self.steps, self.depth = 0, 0
-        self.actions: list[dict] = []
+                 callable_names: list[str], action_names: set[str], channel: Callable) -> None:
+        self.budgets, self.methods = budgets, methods
+        self.builtins = {**builtins, "print": CapturedPrint(self)}
+        self.channel = channel
+        self.callables = {name: Provided(self, name, name in action_names) for name in callable_names}
+        self.steps, self.depth, self.action_count = 0, 0, 0
+        self.exhausted: BudgetExceeded | None = None
         self.printed: list[str] = []
         self.printed_chars = 0
         self.deadline = time.monotonic() + budgets.seconds
@@ -125,24 +153,34 @@ class Interpreter:
 
     # ----------------------------------------------------------------- budgets
 
+    def exhaust(self, kind: str, message: str) -> BudgetExceeded:
+        """The budget error to raise; the first one is kept, and every later step raises it again."""
+        if self.exhausted is None:
+            self.exhausted = BudgetExceeded(kind, message, self.line)
+        return self.exhausted
+
     def tick(self, node: ast.AST) -> None:
+        if self.exhausted is not None:
+            raise self.exhausted
         self.line = getattr(node, "lineno", self.line)
         self.steps += 1
         if self.steps > self.budgets.steps:
-            raise BudgetExceeded("StepBudgetExceeded", f"the plan ran more than {self.budgets.steps} steps", self.line)
+            raise self.exhaust("StepBudgetExceeded", f"the plan ran more than {self.budgets.steps} steps")
         if self.steps % 1024 == 0 and time.monotonic() > self.deadline:
-            raise BudgetExceeded("TimeBudgetExceeded", f"the plan ran longer than {self.budgets.seconds} s", self.line)
+            raise self.exhaust("TimeBudgetExceeded", f"the plan ran longer than {self.budgets.seconds} s")
 
     def sized(self, value: object) -> object:
-        if isinstance(value, SIZED) and len(value) > self.budgets.sequence:
-            raise BudgetExceeded("SizeLimitExceeded", f"a {type(value).__name__} of {len(value)} elements exceeds "
-                                 f"{self.budgets.sequence}", self.line)
+        if isinstance(value, SIZED):
+            length = _length(value)
+            if length > self.budgets.sequence:
+                raise self.exhaust("SizeLimitExceeded", f"a {type(value).__name__} of {length} elements exceeds "
+                                   f"{self.budgets.sequence}")
         if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > self.budgets.int_bits:
-            raise BudgetExceeded("SizeLimitExceeded", f"an integer of more than {self.budgets.int_bits} bits", self.line)
+            raise self.exhaust("SizeLimitExceeded", f"an integer of more than {self.budgets.int_bits} bits")
         return value
 
     def too_big(self, what: str) -> BudgetExceeded:
-        return BudgetExceeded("SizeLimitExceeded", f"{what} would exceed the plan's size limit", self.line)
+        return self.exhaust("SizeLimitExceeded", f"{what} would exceed the plan's size limit")
 
     def _check_growth(self, op: type, left: object, right: object) -> None:
         """Refuse, before computing it, a product or power that would exceed the size caps."""
@@ -171,7 +209,7 @@ class Interpreter:
                 stack.extend(item.keys())
                 stack.extend(item.values())
                 total += 2 * len(item) + 2
-            elif isinstance(item, (list, tuple, set)):
+            elif isinstance(item, (list, tuple, PlanSet)):
                 stack.extend(item)
                 total += 2 * len(item) + 2
             else:
@@ -191,6 +229,8 @@ class Interpreter:
             raise PlanError("SyntaxError", "'break' or 'continue' outside a loop", self.line) from None
         except _Return:
             raise PlanError("SyntaxError", "'return' outside a function", self.line) from None
+        if self.exhausted is not None:  # belt and braces: a budget error always ends the plan as one
+            raise self.exhausted
 
     def exec_block(self, body: list[ast.stmt], scope: list[dict]) -> None:
         for stmt in body:
@@ -231,7 +271,9 @@ class Interpreter:
             self.exec_raise(node, scope)
         elif kind is ast.Assert:
             if not self.truth(self.eval(node.test, scope)):
-                message = "" if node.msg is None else str(self.eval(node.msg, scope))
+                message = "" if node.msg is None else self.eval(node.msg, scope)
+                self.check_text(message)
+                message = str(message)
                 raise PlanError("AssertionError", message, node.lineno, AssertionError)
         else:  # check_plan admits nothing else
             raise PlanError("SyntaxError", f"{kind.__name__} is not supported", node.lineno)
@@ -262,28 +304,38 @@ class Interpreter:
         self.exec_block(node.orelse, scope)
 
     def exec_try(self, node: ast.Try, scope: list[dict]) -> None:
+        """try/except/else/finally; ``finally`` runs on the plan's own control flow and errors only.
+
+        A budget error (or an error of the machine, MemoryError, RecursionError) unwinds past every
+        ``finally``: running it could ``continue`` or ``return`` and so resume the plan."""
         try:
-            self.exec_block(node.body, scope)
-        except PlanError as error:  # never BudgetExceeded, _Break, _Continue or _Return
-            for handler in node.handlers:
-                wanted = Exception if handler.type is None else self.builtins[handler.type.id]
-                if issubclass(error.exception_type, wanted):
-                    if handler.name:
-                        scope[-1][handler.name] = f"{error.type_name}: {error.message}"  # a plan sees only text
-                    self.exec_block(handler.body, scope)
-                    break
+            try:
+                self.exec_block(node.body, scope)
+            except PlanError as error:  # never BudgetExceeded, _Break, _Continue or _Return
+                for handler in node.handlers:
+                    wanted = Exception if handler.type is None else self.builtins[handler.type.id]
+                    if issubclass(error.exception_type, wanted):
+                        if handler.name:
+                            scope[-1][handler.name] = f"{error.type_name}: {error.message}"  # a plan sees only text
+                        self.exec_block(handler.body, scope)
+                        break
+                else:
+                    raise
             else:
-                raise
-        else:
-            self.exec_block(node.orelse, scope)
-        finally:
+                self.exec_block(node.orelse, scope)
+        except (PlanError, _Break, _Continue, _Return):
             self.exec_block(node.finalbody, scope)
+            raise
+        self.exec_block(node.finalbody, scope)
 
     def exec_raise(self, node: ast.Raise, scope: list[dict]) -> None:
         exc = node.exc
         if isinstance(exc, ast.Call) and isinstance(exc.func, ast.Name) and exc.func.id in _exception_names(self.builtins):
             cls = self.builtins[exc.func.id]
-            message = " ".join(str(self.eval(a, scope)) for a in exc.args)
+            values = [self.eval(a, scope) for a in exc.args]
+            for value in values:
+                self.check_text(value)  # str() of a shared DAG is native work: bound it first
+            message = " ".join(str(v) for v in values)
             raise PlanError(cls.__name__, message, node.lineno, cls)
         if isinstance(exc, ast.Name) and exc.id in _exception_names(self.builtins):
             cls = self.builtins[exc.id]
@@ -356,7 +408,7 @@ class Interpreter:
         if kind is ast.Tuple:
             return self.sized(tuple(self.eval(e, scope) for e in node.elts))
         if kind is ast.Set:
-            return self.sized(self.guard(set, [self.eval(e, scope) for e in node.elts]))
+            return self.sized(self.guard(PlanSet, [self.eval(e, scope) for e in node.elts]))
         if kind is ast.Dict:
             return self.sized(self.guard(dict, [(self.eval(k, scope), self.eval(v, scope))
                                                 for k, v in zip(node.keys, node.values)]))
@@ -365,7 +417,7 @@ class Interpreter:
         if kind is ast.Lambda:
             return PlanFunction(self, "<lambda>", node, scope, [self.eval(d, scope) for d in node.args.defaults])
         if kind is ast.JoinedStr:
-            return self.sized("".join(str(self.eval(v, scope)) for v in node.values))
+            return self.sized("".join(self.eval(v, scope) for v in node.values))
         if kind is ast.FormattedValue:
             return self.formatted(node, scope)
         raise PlanError("SyntaxError", f"{kind.__name__} is not supported", self.line)
@@ -384,6 +436,8 @@ class Interpreter:
         if op is ast.Mod and isinstance(left, str):
             raise PlanError("TypeError", "%-formatting is not available in a plan; use an f-string", self.line, TypeError)
         self._check_growth(op, left, right)
+        if op is ast.Sub and (isinstance(left, DICT_VIEWS) or isinstance(right, DICT_VIEWS)):
+            left, right = self.guard(PlanSet, left), self.guard(PlanSet, right)  # keep set results insertion-ordered
         return self.sized(self.guard(BINARY[op], left, right))
 
     def truth(self, value: object) -> bool:
@@ -412,7 +466,7 @@ class Interpreter:
             if name in MathNamespace.members:
                 return MathNamespace.members[name]
         elif name in self.methods.get(type(obj), ()):
-            return getattr(obj, name)
+            return Method(obj, name, getattr(obj, name))
         raise PlanError("AttributeError", f"{type(obj).__name__} object has no attribute {name!r} a plan may use",
                         self.line, AttributeError)
 
@@ -422,6 +476,7 @@ class Interpreter:
             self.check_text(value)
             value = repr(value)
         elif node.conversion in (ord("s"), ord("a")):
+            self.check_text(value)
             value = str(value)
         spec = "" if node.format_spec is None else self.eval(node.format_spec, scope)
         if spec and not _plain_spec(spec):
@@ -455,7 +510,7 @@ class Interpreter:
         if isinstance(node, ast.DictComp):
             return self.guard(dict, results)
         if isinstance(node, ast.SetComp):
-            return self.guard(set, results)
+            return self.guard(PlanSet, results)
         return results  # a generator expression is evaluated eagerly into a list
 
     # ----------------------------------------------------------------- calls
@@ -467,15 +522,8 @@ class Interpreter:
         self.line = node.lineno
         if isinstance(function, (PlanFunction, Provided)):
             return function(*args, **kwargs)
-        if function is self.builtins.get("print"):
-            for a in args:
-                self.check_text(a)
-            text = " ".join(str(a) for a in args) + "\n"
-            self.printed_chars += len(text)
-            if self.printed_chars > self.budgets.printed:
-                raise BudgetExceeded("SizeLimitExceeded", f"the plan printed more than {self.budgets.printed} "
-                                     "characters", node.lineno)
-            self.printed.append(text)
+        if isinstance(function, CapturedPrint):
+            self.print_values(args)
             return None
         if function is self.builtins.get("range"):
             return self.sized(self.guard(range, *args))
@@ -484,12 +532,23 @@ class Interpreter:
         if any(function is self.builtins.get(name) for name in WORK_BUILTINS):
             for a in [*args, *kwargs.values()]:
                 self.check_text(a)  # bounds the native work of one call (sorting nested lists, str of a big dict)
-        if isinstance(node.func, ast.Attribute) and getattr(function, "__name__", "") in ("join", "replace"):
+        if isinstance(function, Method) and function.__name__ in ("join", "replace"):
             self.check_string_method(function, args)
+        if isinstance(function, Method) and function.__name__ in ("sort", "index", "count", "remove"):
+            self.check_text(function.__self__)  # comparing long strings or nested items is native work: bound it
         result = self.sized(self.guard(function, *args, **kwargs))
-        if isinstance(node.func, ast.Attribute):
-            self.sized(getattr(function, "__self__", None))  # a mutating method may have grown its object
+        if isinstance(function, Method):
+            self.sized(function.__self__)  # a mutating method may have grown its object
         return result
+
+    def print_values(self, args: tuple | list) -> None:
+        for a in args:
+            self.check_text(a)
+        text = " ".join(str(a) for a in args) + "\n"
+        self.printed_chars += len(text)
+        if self.printed_chars > self.budgets.printed:
+            raise self.exhaust("SizeLimitExceeded", f"the plan printed more than {self.budgets.printed} characters")
+        self.printed.append(text)
 
     def check_string_method(self, method: Callable, args: list) -> None:
         target = getattr(method, "__self__", None)
@@ -521,8 +580,8 @@ class Interpreter:
             raise PlanError("TypeError", f"{fn.name}() is missing argument {missing[0]!r}", self.line, TypeError)
         self.depth += 1
         if self.depth > self.budgets.recursion:
-            raise BudgetExceeded("RecursionBudgetExceeded", f"plan calls nested deeper than {self.budgets.recursion}",
-                                 self.line)
+            self.depth -= 1
+            raise self.exhaust("RecursionBudgetExceeded", f"plan calls nested deeper than {self.budgets.recursion}")
         try:
             if isinstance(fn.node, ast.Lambda):
                 return self.eval(fn.node.body, [*fn.scope, frame])
@@ -540,18 +599,38 @@ class Interpreter:
         except (BudgetExceeded, PlanError, _Return, _Break, _Continue):
             raise
         except RecursionError:
-            raise BudgetExceeded("RecursionBudgetExceeded", "the plan nested too deeply", self.line) from None
-        except (ArithmeticError, LookupError, TypeError, ValueError, AttributeError, MemoryError) as exc:
-            raise PlanError(type(exc).__name__, str(exc), self.line, type(exc)) from None
+            raise self.exhaust("RecursionBudgetExceeded", "the plan nested too deeply") from None
+        except MemoryError:
+            raise self.exhaust("MemoryBudgetExceeded", "the plan ran out of its memory budget") from None
+        except (ArithmeticError, LookupError, TypeError, ValueError, AttributeError, RuntimeError) as exc:
+            raise PlanError(type(exc).__name__, _message(exc), self.line, type(exc)) from None
+        except Exception as exc:  # anything else a builtin raises is still the plan's error, never a crash
+            raise PlanError(type(exc).__name__, _message(exc), self.line, Exception) from None
 
 
 def _nested(value: object) -> bool:
     """A list/tuple/set/dict whose first element is itself a container."""
     if isinstance(value, dict):
         value = list(value.values())[:1]
-    elif isinstance(value, set):
+    elif isinstance(value, PlanSet):
         value = list(value)[:1]
-    return isinstance(value, (list, tuple)) and bool(value) and isinstance(value[0], (list, tuple, dict, set))
+    return isinstance(value, (list, tuple)) and bool(value) and isinstance(value[0], (list, tuple, dict, PlanSet))
+
+
+def _length(value: object) -> int:
+    """len() that cannot overflow: a range of more than sys.maxsize items has a length too."""
+    if isinstance(value, range):
+        return max(0, (value.stop - value.start + value.step - (1 if value.step > 0 else -1)) // value.step)
+    return len(value)
+
+
+def _message(exc: BaseException) -> str:
+    """str(exc), bounded: a KeyError's message is the repr of its key, which may be big."""
+    if isinstance(exc, KeyError) and exc.args:
+        key = exc.args[0]
+        text = repr(key) if isinstance(key, (str, int, float, bool, type(None))) else f"<a {type(key).__name__} key>"
+        return text[:MESSAGE_CHARS]
+    return str(exc)[:MESSAGE_CHARS]
 
 
 def _as_load(target: ast.AST) -> ast.AST:
@@ -567,13 +646,3 @@ def _exception_names(builtins: dict) -> set[str]:
 def _plain_spec(spec: str) -> bool:
     match = re.fullmatch(r"[<>^=]?[+\- ]?0?(\d{0,2})(,)?(\.\d{1,2})?[bdeEfFgGnosxX%]?", spec)
     return match is not None
-
-
-def _plain(value: object) -> object:
-    if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
-    if isinstance(value, (str, int, float, bool, type(None))):
-        return value
-    return repr(value)

@@ -1,4 +1,4 @@
-"""`lhref dahlia`, `lhref sandbox run` and `lhref bench table3|table4`: DAHLIA on the tabletop (docs/dahlia.md).
+"""`lhref dahlia` and `lhref bench table3|table4`: DAHLIA on the tabletop (docs/dahlia.md).
 
 The loop is `reference.dahlia`; the world and the LLM are wired in
 `reference.harness.tabletop`. Benchmarks score ground truth (`env.success()`)
@@ -13,8 +13,7 @@ from pathlib import Path
 
 from reference import dahlia
 from reference.commands import CommandError
-from reference.harness.tabletop import make_llm, plan_interface, run_episode, tabletop_env
-from reference.sandbox import run_plan
+from reference.harness.tabletop import make_llm, run_episode, tabletop_env
 
 TABLE3 = ("A", "B", "C", "D", "E", "F", "G", "H", "I", "J")
 TABLE4 = ("G1", "G2", "G3", "G4", "G5", "G6", "G7", "G8", "G9", "G10")
@@ -46,18 +45,6 @@ def register(subparsers) -> None:
     run.add_argument("--images", action="store_true", help="attach the PNGs to the reporter request (for a VLM)")
     run.add_argument("--json", action="store_true", help="print one JSON object")
     run.set_defaults(handler=_dahlia)
-
-    sandbox = subparsers.add_parser("sandbox", help="run a code plan file in the DAHLIA sandbox",
-                                    description="The code-plan sandbox of DAHLIA (docs/sandbox.md).")
-    sub = sandbox.add_subparsers(dest="sandbox_command", metavar="SUBCOMMAND", required=True)
-    plan = sub.add_parser("run", help="run PLAN.py against a task's initial scene",
-                          description="Runs a plan file against the initial scene of TASK/SEED with the API of "
-                                      "DAHLIA Table I only (no LMPs). Exits 0 whatever the plan did.")
-    plan.add_argument("plan", help="the plan file (Python source)")
-    plan.add_argument("--task", required=True, help="task label: A-J or G1-G10")
-    plan.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")
-    plan.add_argument("--json", action="store_true", help="print one JSON object")
-    plan.set_defaults(handler=_sandbox_run)
 
 
 def register_bench(bench_subparsers) -> None:
@@ -110,29 +97,6 @@ def _dahlia(args) -> int:
         for line in e.feedback:
             print("    " + line)
     print(f"\nground truth: {'success' if success else 'failure'}; {llm.calls} LLM calls")
-    return 0
-
-
-def _sandbox_run(args) -> int:
-    try:
-        code = Path(args.plan).read_text(encoding="utf-8")
-    except UnicodeDecodeError:
-        raise CommandError(f"{args.plan}: not UTF-8 text") from None
-    env = tabletop_env(args.task, args.seed)
-    interface = plan_interface(env.api)
-    outcome = run_plan(code, interface.callables, set(interface.action_names), error_types=interface.error_types)
-    objects = {o["name"]: o["pos"] for o in env.state()["objects"]}  # final positions, hidden objects included
-    report = {**outcome.as_dict(), "objects": dict(sorted(objects.items()))}
-    report.pop("steps", None)
-    if args.json:
-        print(json.dumps(report, sort_keys=True))
-    else:
-        print(f"status: {outcome.status}" + (f" ({outcome.error['type']} at line {outcome.error['line']}: "
-                                             f"{outcome.error['message']})" if outcome.error else ""))
-        for a in outcome.actions:
-            print(f"  line {a['line']}: {a['call']}{tuple(a['args'])}" + ("" if a["ok"] else "  FAILED"))
-        if outcome.printed:
-            print("printed:\n" + outcome.printed.rstrip())
     return 0
 
 

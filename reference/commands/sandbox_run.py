@@ -1,0 +1,85 @@
+"""`lhref sandbox run`: one code plan file against a task's initial scene, in the sandbox (docs/sandbox.md).
+
+Whatever the plan does, the command exits 0 and (with --json) prints exactly one
+strict JSON object: the SandboxResult (status, error, one-line reason, action
+log, printed text, the plan process's own output) and the final object positions.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+
+from reference.commands import CommandError
+from reference.sandbox import Budgets, run_plan
+
+BUDGET_FIELDS = {f.name: f.type for f in dataclasses.fields(Budgets)}
+
+
+def register(subparsers) -> None:
+    sandbox = subparsers.add_parser("sandbox", help="run a code plan file in the DAHLIA sandbox",
+                                    description="The code-plan sandbox of DAHLIA (docs/sandbox.md).")
+    sub = sandbox.add_subparsers(dest="sandbox_command", metavar="SUBCOMMAND", required=True)
+    plan = sub.add_parser("run", help="run PLAN.py against a task's initial scene",
+                          description="Runs a plan file against the initial scene of TASK/SEED with the API of "
+                                      "DAHLIA Table I only (no LMPs). Exits 0 whatever the plan did.")
+    plan.add_argument("plan", help="the plan file (Python source)")
+    plan.add_argument("--task", required=True, help="task label: A-J or G1-G10")
+    plan.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")
+    plan.add_argument("--budget", action="append", default=[], metavar="NAME=VALUE",
+                      help="override one budget (repeatable); names: " + ", ".join(BUDGET_FIELDS))
+    plan.add_argument("--isolation", choices=("process", "in-process"), default="process",
+                      help="process: a child process under OS limits (default); in-process: the interpreter only")
+    plan.add_argument("--json", action="store_true", help="print one JSON object")
+    plan.set_defaults(handler=_sandbox_run)
+
+
+def parse_budgets(specs: list[str]) -> Budgets:
+    """--budget NAME=VALUE overrides; a bad name or value is a one-line error."""
+    values: dict[str, object] = {}
+    for spec in specs:
+        name, sep, raw = spec.partition("=")
+        if not sep or name not in BUDGET_FIELDS:
+            raise CommandError(f"--budget {spec!r}: expected NAME=VALUE with NAME one of {', '.join(BUDGET_FIELDS)}")
+        kind = float if BUDGET_FIELDS[name] in (float, "float") else int
+        try:
+            value = kind(raw)
+        except ValueError:
+            raise CommandError(f"--budget {spec!r}: {raw!r} is not a number") from None
+        if not value > 0 or value != value or value == float("inf"):
+            raise CommandError(f"--budget {spec!r}: must be a positive finite number")
+        values[name] = value
+    return Budgets(**values)
+
+
+def _sandbox_run(args) -> int:
+    from reference.harness.tabletop import plan_interface, tabletop_env
+    try:
+        code = Path(args.plan).read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise CommandError(f"{args.plan}: not UTF-8 text") from None
+    budgets = parse_budgets(args.budget)
+    env = tabletop_env(args.task, args.seed)
+    interface = plan_interface(env.api)
+    outcome = run_plan(code, interface.callables, set(interface.action_names), budgets,
+                       error_types=interface.error_types, isolation=args.isolation)
+    objects = {o["name"]: o["pos"] for o in env.state()["objects"]}  # final positions, hidden objects included
+    report = {**outcome.as_dict(), "output": outcome.output, "objects": dict(sorted(objects.items()))}
+    report.pop("steps", None)
+    if args.json:
+        try:
+            text = json.dumps(report, sort_keys=True, allow_nan=False)
+        except ValueError:  # a non-finite number reached the report: say so, still as one strict object
+            text = json.dumps({"status": "error", "error": {"type": "NonFiniteOutput", "message": "the result holds "
+                                                            "NaN or infinity", "line": None},
+                               "reason": "error: NonFiniteOutput", "actions": [], "printed": "", "output": "",
+                               "objects": {}}, sort_keys=True)
+        print(text)
+    else:
+        print(f"status: {outcome.reason}")
+        for a in outcome.actions:
+            print(f"  line {a['line']}: {a['call']}{tuple(a['args'])}" + ("" if a["ok"] else "  FAILED"))
+        if outcome.printed:
+            print("printed:\n" + outcome.printed.rstrip())
+    return 0

@@ -1,0 +1,370 @@
+"""The second layer of the sandbox: the plan runs in a child process under OS limits (docs/sandbox.md).
+
+A small fork server (`reference.sandbox_zygote`) is started once per host
+process with a fixed PYTHONHASHSEED and without numpy, pymunk or the world: forking
+it costs about a millisecond, where forking the host would copy its whole heap.
+For each plan it forks a child that sets its limits (RLIMIT_AS, RLIMIT_CPU,
+RLIMIT_FSIZE 0, RLIMIT_CORE 0), joins a process group of its own, and runs the
+checked plan; every provided call is a message to this process (`CallHost`).
+Here the host waits on the child's socket with the wall-clock deadline, kills
+the child's process group when it passes, reads frames bounded in bytes, keeps
+the child's own stdout/stderr (capped) as data, and turns whatever happened
+(a result, a signal, an exit code, garbage, silence) into an outcome.
+
+Where fork or AF_UNIX sockets are missing (not POSIX), or when asked, the plan
+runs in this process through the same channel and host, with the interpreter's
+budgets only: no memory, CPU or wall-clock kill (``isolation`` says which ran).
+"""
+
+from __future__ import annotations
+
+import os
+import select
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from reference import sandbox_wire as wire
+from reference.sandbox_host import CallHost
+
+MEMORY_EXIT = 3  # the child's exit status when even its result could not be built for lack of memory
+ROOT = str(Path(__file__).resolve().parent.parent)
+BOOT = "import sys; sys.path.insert(0, sys.argv[2]); from reference.sandbox_zygote import main; main(int(sys.argv[1]))"
+
+
+def available() -> bool:
+    return hasattr(os, "fork") and hasattr(socket, "AF_UNIX") and hasattr(socket, "send_fds")
+
+
+def run(job: dict, host: CallHost, budgets, isolation: str) -> tuple[dict, str]:
+    """Run the job; (outcome, the isolation that was used)."""
+    if isolation == "process" and available():
+        return run_in_child(job, host, budgets), "process"
+    return run_in_process(job, host, budgets), "in-process"
+
+
+def run_in_child(job: dict, host: CallHost, budgets) -> dict:
+    """One plan in a child of the fork server; a fork server that fails is replaced once."""
+    for attempt in (1, 2):
+        try:
+            return Zygote.get().run(job, host, budgets)
+        except ZygoteError as exc:
+            Zygote.reset()
+            if attempt == 2:
+                return _outcome("error", "SandboxUnavailable", f"the plan's process could not start: {exc}")
+        except BaseException:  # an interrupt mid-plan: the fork server's state is unknown, start afresh next time
+            Zygote.reset()
+            raise
+    raise AssertionError("unreachable")
+
+
+# --------------------------------------------------------------------------- the fallback
+
+
+class InProcessChannel:
+    """Calls the host directly, through the wire format, so that arguments and results are what a child sees."""
+
+    def __init__(self, host: CallHost, budgets) -> None:
+        self.host, self.budgets, self.interpreter = host, budgets, None
+
+    def __call__(self, name: str, args: list, kwargs: dict, line: int | None) -> tuple:
+        payload = encode_call(self.interpreter, self.budgets, name, args, kwargs)
+        reply = self.host.call(name, *decode_call(payload), line)
+        return decode_reply(wire.parse(wire.frame(encode_reply(reply))[wire.HEADER.size:]))
+
+
+def run_in_process(job: dict, host: CallHost, budgets) -> dict:
+    from reference.sandbox import execute
+    host.deadline = time.monotonic() + budgets.seconds
+    return execute(job, lambda: InProcessChannel(host, budgets))
+
+
+# --------------------------------------------------------------------------- messages
+
+
+def encode_call(interpreter, budgets, name: str, args: list, kwargs: dict) -> object:
+    """The tagged arguments of one call; a budget error when they are too big to send, a plan error if cyclic."""
+    from reference.interpreter import PlanError
+    try:
+        return wire.encode([args, kwargs], budgets.sequence)
+    except wire.WireError as exc:
+        if exc.too_big:
+            raise interpreter.exhaust("SizeLimitExceeded", f"the arguments of {name}() are too big: {exc}") from None
+        raise PlanError("ValueError", f"{name}(): an argument is {exc}", interpreter.line, ValueError) from None
+
+
+def decode_call(payload: object) -> tuple[list, dict]:
+    args, kwargs = wire.decode(payload)
+    return list(args), dict(kwargs)
+
+
+def encode_reply(reply: tuple) -> dict:
+    if reply[0] == "ret":
+        try:
+            return {"t": "ret", "value": wire.encode(reply[1], 1_000_000)}
+        except wire.WireError as exc:
+            return {"t": "err", "error": ["ValueError", f"the callable's result cannot be passed on: {exc}",
+                                          "Exception"]}
+    return {"t": reply[0], "error": list(reply[1:])}
+
+
+def decode_reply(message: dict) -> tuple:
+    if message.get("t") == "ret":
+        return ("ret", wire.decode(message.get("value")))
+    error = message.get("error")
+    if message.get("t") == "budget" and isinstance(error, list) and len(error) == 2:
+        return ("budget", str(error[0]), str(error[1]))
+    if message.get("t") == "err" and isinstance(error, list) and len(error) == 3:
+        return ("err", str(error[0]), str(error[1]), str(error[2]))
+    raise wire.WireError("not a reply of the sandbox protocol")
+
+
+# --------------------------------------------------------------------------- the fork server
+
+
+class ZygoteError(OSError):
+    pass
+
+
+class Zygote:
+    """The fork server of this process (one per pid: a forked host starts its own)."""
+
+    _current: Zygote | None = None
+
+    def __init__(self) -> None:
+        ours, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
+        env = {**os.environ, "PYTHONHASHSEED": "0"}
+        self.process = subprocess.Popen([sys.executable, "-S", "-B", "-c", BOOT, str(theirs.fileno()), ROOT],
+                                        pass_fds=(theirs.fileno(),), stdin=subprocess.DEVNULL,
+                                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env,
+                                        start_new_session=True)
+        theirs.close()
+        self.control, self.pid = ours, os.getpid()
+        self.owed = 0  # control messages of the last job not read yet (its "wait" status, when it sent a result)
+
+    @classmethod
+    def get(cls) -> Zygote:
+        current = cls._current
+        if current is None or current.pid != os.getpid() or current.process.poll() is not None:
+            cls._current = current = Zygote()
+        return current
+
+    @classmethod
+    def reset(cls) -> None:
+        if cls._current is not None and cls._current.pid == os.getpid():
+            cls._current.close()
+        cls._current = None
+
+    def close(self) -> None:
+        try:
+            self.control.close()
+            self.process.wait(timeout=2)
+        except (OSError, subprocess.TimeoutExpired):
+            self.process.kill()
+
+    def run(self, job: dict, host: CallHost, budgets) -> dict:
+        while self.owed:  # the previous child's wait status: read now, while it is surely there
+            self._control_message(10.0)
+            self.owed -= 1
+        plan, child_end = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
+        out_r, out_w = os.pipe()
+        try:
+            try:
+                body = wire.frame(job)
+                socket.send_fds(self.control, [body[:wire.HEADER.size]], [child_end.fileno(), out_w])
+                self.control.sendall(body[wire.HEADER.size:])
+            except OSError as exc:
+                raise ZygoteError(f"fork server: {exc}") from None
+            finally:
+                child_end.close()
+                os.close(out_w)
+            return _Watch(self, plan, out_r, host, budgets).run()
+        finally:
+            plan.close()
+            os.close(out_r)
+
+    def child_pid(self) -> int:
+        started = self._control_message(10.0)
+        child = started.get("pid")
+        if not isinstance(child, int) or child <= 0:
+            raise ZygoteError(f"fork server: {started.get('error', 'no child')}")
+        return child
+
+    def wait_status(self) -> int | None:
+        message = self._control_message(10.0)
+        if "wait" not in message:
+            raise ZygoteError("fork server: no wait status for the plan's process")
+        return message["wait"]
+
+    def _control_message(self, timeout: float) -> dict:
+        self.control.settimeout(timeout)
+        try:
+            return wire.read_frame(self.control.fileno(), 1 << 16) if _readable(self.control, timeout) else {}
+        except (OSError, wire.WireError) as exc:
+            raise ZygoteError(f"fork server: {exc}") from None
+        finally:
+            self.control.settimeout(None)
+
+
+def _readable(sock: socket.socket, timeout: float) -> bool:
+    return bool(select.select([sock], [], [], timeout)[0])
+
+
+class _Watch:
+    """The host's side of one child: answer its calls, keep its output, kill it at the deadline."""
+
+    def __init__(self, zygote: Zygote, plan: socket.socket, out_r: int, host: CallHost, budgets) -> None:
+        self.zygote, self.plan, self.out_r, self.host, self.budgets = zygote, plan, out_r, host, budgets
+        self.child: int | None = None
+        self.reader = wire.FrameReader(budgets.result_bytes)
+        self.output = bytearray()
+        self.printed: list[str] = []
+        self.steps = 0
+        self.final: dict | None = None
+        self.verdict: dict | None = None  # set when the host ends the child (deadline, oversize, garbage)
+
+    def run(self) -> dict:
+        """Serve the child until it closes its socket or the deadline; the pid and wait status are read from
+        the fork server only when needed (a kill, a child without a result), saving hand-offs per plan."""
+        start = time.monotonic()
+        deadline = start + self.budgets.seconds
+        self.host.deadline = deadline
+        control = self.zygote.control
+        open_fds = [self.plan, self.out_r, control]
+        try:
+            while self.plan in open_fds and self.verdict is None:
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    self.verdict = _outcome("budget_exceeded", "TimeBudgetExceeded",
+                                            f"the plan ran longer than {self.budgets.seconds} s (its process was killed)")
+                    break
+                ready = select.select(open_fds, [], [], left)[0]
+                if control in ready:
+                    self.child = self.zygote.child_pid()
+                    open_fds.remove(control)
+                if self.out_r in ready and not self._drain_output():
+                    open_fds.remove(self.out_r)
+                if self.plan in ready and not self._receive():
+                    open_fds.remove(self.plan)
+            if self.child is None:
+                self.child = self.zygote.child_pid()
+            if self.verdict is not None:
+                self._kill()
+            if self.verdict is None and self.final is not None:
+                status = None
+                self.zygote.owed += 1
+            else:
+                status = self.zygote.wait_status()
+        except BaseException:
+            if self.child is not None:
+                self._kill()
+            raise
+        while self.out_r in open_fds and select.select([self.out_r], [], [], 0)[0] and self._drain_output():
+            pass
+        return self._outcome(status)
+
+    def _kill(self) -> None:
+        for kill in (lambda: os.killpg(self.child, signal.SIGKILL), lambda: os.kill(self.child, signal.SIGKILL)):
+            try:
+                kill()
+                return
+            except (ProcessLookupError, PermissionError):
+                continue
+
+    def _drain_output(self) -> bool:
+        data = os.read(self.out_r, 65536)
+        if len(self.output) < self.budgets.output_bytes:
+            self.output += data[:self.budgets.output_bytes - len(self.output)]
+        return bool(data)
+
+    def _receive(self) -> bool:
+        try:
+            data = self.plan.recv(1 << 20)
+        except OSError:
+            return False
+        if not data:
+            return False
+        try:
+            messages = self.reader.feed(data)
+        except wire.WireError as exc:
+            self.verdict = (_outcome("budget_exceeded", "ResultSizeExceeded", str(exc)) if exc.too_big else
+                            _outcome("error", "SandboxProtocolError", f"the plan's process sent {exc}"))
+            return False
+        for message in messages:
+            self._handle(message)
+        return self.verdict is None
+
+    def _handle(self, message: dict) -> None:
+        kind = message.get("t")
+        printed = message.get("printed")
+        if isinstance(printed, str):
+            self.printed.append(printed)
+        if isinstance(message.get("steps"), int):
+            self.steps = message["steps"]
+        if kind == "done":
+            self.final = message
+            return
+        if kind != "call" or not isinstance(message.get("name"), str):
+            self.verdict = _outcome("error", "SandboxProtocolError", "the plan's process sent an unknown message")
+            return
+        try:
+            args, kwargs = decode_call(message.get("args"))
+        except (wire.WireError, TypeError, ValueError):
+            self.verdict = _outcome("error", "SandboxProtocolError", "the plan's process sent unreadable arguments")
+            return
+        line = message.get("line") if isinstance(message.get("line"), int) else None
+        reply = self.host.call(message["name"], args, kwargs, line)
+        try:
+            self.plan.sendall(wire.frame(encode_reply(reply)))
+        except OSError:
+            pass  # the child is gone; its exit status tells why
+
+    def _outcome(self, status) -> dict:
+        output = self.output.decode("utf-8", "replace")
+        if self.verdict is not None:
+            outcome = self.verdict
+        elif self.final is not None and self.final.get("status") in ("ok", "error", "budget_exceeded"):
+            error = self.final.get("error")
+            outcome = {"status": self.final["status"], "error": _clean_error(error)}
+        else:
+            outcome = _death(status)
+        printed = "".join(self.printed)[:self.budgets.printed]
+        return {**outcome, "printed": printed, "steps": self.steps, "output": output}
+
+
+def _clean_error(error) -> dict | None:
+    if error is None:
+        return None
+    if not isinstance(error, dict):
+        return {"type": "SandboxProtocolError", "message": "unreadable error", "line": None}
+    line = error.get("line")
+    return {"type": str(error.get("type"))[:100], "message": str(error.get("message"))[:500],
+            "line": line if isinstance(line, int) else None}
+
+
+def _death(status) -> dict:
+    """What the wait status of a child that sent no result means."""
+    if not isinstance(status, int):
+        return _outcome("error", "SandboxCrash", "the plan's process ended without a result")
+    if os.WIFSIGNALED(status):
+        sig = os.WTERMSIG(status)
+        name = signal.Signals(sig).name if sig in signal.Signals._value2member_map_ else str(sig)
+        if sig == getattr(signal, "SIGXCPU", None):
+            return _outcome("budget_exceeded", "CpuBudgetExceeded", "the plan used up its CPU seconds (SIGXCPU)")
+        if sig == signal.SIGKILL:
+            return _outcome("budget_exceeded", "CpuBudgetExceeded", "the plan's process was killed (SIGKILL: the "
+                                                                    "hard CPU limit or the system's memory)")
+        if sig == getattr(signal, "SIGXFSZ", None):
+            return _outcome("error", "FileSizeExceeded", "the plan's process tried to write a file (SIGXFSZ)")
+        return _outcome("error", "SandboxCrash", f"the plan's process died of signal {name}")
+    code = os.WEXITSTATUS(status) if os.WIFEXITED(status) else status
+    if code == MEMORY_EXIT:
+        return _outcome("budget_exceeded", "MemoryBudgetExceeded", "the plan ran out of its memory budget")
+    return _outcome("error", "SandboxCrash", f"the plan's process exited with status {code} and no result")
+
+
+def _outcome(status: str, kind: str, message: str) -> dict:
+    return {"status": status, "error": {"type": kind, "message": message, "line": None}}
