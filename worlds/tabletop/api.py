@@ -166,6 +166,8 @@ class TabletopAPI:
         if targ is None:
             return []
         items = targ if isinstance(targ, (list, tuple)) and not _looks_like_position(targ) else [targ]
+        if len(items) > arguments.MAX_NAMES:  # each one is checked against every try: bound the work
+            raise TabletopError(f"targ holds {len(items)} objects or positions; at most {arguments.MAX_NAMES}")
         result = []
         for item in items:
             if isinstance(item, str):

@@ -2,6 +2,9 @@
 
 Each parser either returns a clean Python value or raises `TabletopError` naming
 the argument, the value and what was expected; none of them touches the world.
+Every number is checked before it is used: finite, within ``MAX_MAGNITUDE`` (so
+no conversion can overflow), and a rotation must be normalisable and give a
+finite yaw. So no NaN or infinity reaches the world from a plan's arguments.
 """
 
 from __future__ import annotations
@@ -10,6 +13,9 @@ import math
 
 from . import frame
 from .errors import TabletopError
+
+MAX_MAGNITUDE = 1e6  # any coordinate or quaternion component beyond this is refused (the table is 1 m wide)
+MAX_NAMES = 256  # names (or keep-away targets) in one argument; a scene has a few dozen objects
 
 
 def is_number(v) -> bool:
@@ -25,6 +31,8 @@ def names(arg, what: str) -> list[str]:
     """One object name or a non-empty list of names."""
     if isinstance(arg, str):
         return [arg]
+    if isinstance(arg, (list, tuple)) and len(arg) > MAX_NAMES:
+        raise TabletopError(f"{what} holds {len(arg)} names; at most {MAX_NAMES}")
     if isinstance(arg, (list, tuple)) and arg and all(isinstance(n, str) for n in arg):
         return list(arg)
     raise TabletopError(f"{what} must be an object name (str) or a non-empty list of names, got {short(arg)}")
@@ -35,9 +43,16 @@ def numbers(arg, what: str, lengths: tuple[int, ...]) -> list[float]:
     if not isinstance(arg, (list, tuple)) or len(arg) not in lengths or not all(is_number(v) for v in arg):
         expected = " or ".join(str(n) for n in lengths)
         raise TabletopError(f"{what} must be a list of {expected} numbers, got {short(arg)}")
-    values = [float(v) for v in arg]
-    if not all(math.isfinite(v) for v in values):
-        raise TabletopError(f"{what} must hold finite numbers (no NaN or infinity), got {short(arg)}")
+    values = []
+    for v in arg:
+        if isinstance(v, int) and abs(v) > MAX_MAGNITUDE:  # before float(), which overflows for huge ints
+            raise TabletopError(f"{what} holds a number beyond {MAX_MAGNITUDE:g} in magnitude, got {short(arg)}")
+        f = float(v)
+        if not math.isfinite(f):
+            raise TabletopError(f"{what} must hold finite numbers (no NaN or infinity), got {short(arg)}")
+        if abs(f) > MAX_MAGNITUDE:
+            raise TabletopError(f"{what} holds a number beyond {MAX_MAGNITUDE:g} in magnitude, got {short(arg)}")
+        values.append(f)
     return values
 
 
@@ -62,9 +77,13 @@ def pose(arg, what: str) -> tuple[float, float, float]:
     if is_pose(arg):
         x, y = table_xy(arg[0], f"{what} position")
         quat = numbers(arg[1], f"{what} rotation", (4,))
-        if math.sqrt(math.fsum(q * q for q in quat)) < 1e-9:
+        norm = math.hypot(*quat)
+        if norm < 1e-9:
             raise TabletopError(f"{what} rotation {short(arg[1])} is not a rotation (zero quaternion)")
-        return x, y, frame.quat_to_yaw(quat)
+        yaw = frame.quat_to_yaw([q / norm for q in quat])
+        if not math.isfinite(yaw):
+            raise TabletopError(f"{what} rotation {short(arg[1])} has no finite yaw")
+        return x, y, yaw
     x, y = table_xy(arg, what)
     return x, y, 0.0
 

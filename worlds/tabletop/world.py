@@ -86,6 +86,8 @@ class World:
 
     def put(self, obj: TableObject, x: float, y: float, yaw: float) -> bool:
         """Pick `obj` and drop it at (x, y, yaw) with noise; False when the grasp failed."""
+        if not frame.finite(x, y, yaw):  # checked before anything changes: no NaN or infinity enters the world
+            raise TabletopError(f"put of {obj.name!r}: the pose ({x!r}, {y!r}, {yaw!r}) is not finite")
         rng = stream(self.seed, f"put/{self.put_count}")
         self.put_count += 1
         if rng.random() < GRASP_FAILURE_RATE:
