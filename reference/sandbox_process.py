@@ -129,8 +129,31 @@ class ZygoteError(OSError):
     pass
 
 
+class Worker:
+    """One plan process of the fork server, serving plans one after another until it must go."""
+
+    def __init__(self, pid: int, plan: socket.socket, out_r: int, memory_bytes: int) -> None:
+        self.pid, self.plan, self.out_r, self.memory_bytes = pid, plan, out_r, memory_bytes
+
+    def close(self) -> None:
+        self.plan.close()
+        os.close(self.out_r)
+
+    def kill(self) -> None:
+        for kill in (lambda: os.killpg(self.pid, signal.SIGKILL), lambda: os.kill(self.pid, signal.SIGKILL)):
+            try:
+                kill()
+                return
+            except (ProcessLookupError, PermissionError):
+                continue
+
+
 class Zygote:
-    """The fork server of this process (one per pid: a forked host starts its own)."""
+    """The fork server of this process (one per pid: a forked host starts its own) and its current worker.
+
+    A worker is forked with the job's address-space limit and then serves plans until one ends it: a
+    kill at the deadline, a signal, a MemoryError, a grown heap (it retires itself), or a job with
+    another memory budget. Forking once per plan would cost a few milliseconds of CPU per plan."""
 
     _current: Zygote | None = None
 
@@ -140,10 +163,11 @@ class Zygote:
         self.process = subprocess.Popen([sys.executable, "-S", "-B", "-c", BOOT, str(theirs.fileno()), ROOT],
                                         pass_fds=(theirs.fileno(),), stdin=subprocess.DEVNULL,
                                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env,
-                                        start_new_session=True)
+                                        process_group=0)  # its own group, the host's session (and scheduling group)
         theirs.close()
         self.control, self.pid = ours, os.getpid()
-        self.owed = 0  # control messages of the last job not read yet (its "wait" status, when it sent a result)
+        self.worker: Worker | None = None
+        self.owed = 0  # wait statuses of retired workers not read yet
 
     @classmethod
     def get(cls) -> Zygote:
@@ -159,6 +183,10 @@ class Zygote:
         cls._current = None
 
     def close(self) -> None:
+        if self.worker is not None:
+            self.worker.kill()
+            self.worker.close()
+            self.worker = None
         try:
             self.control.close()
             self.process.wait(timeout=2)
@@ -166,47 +194,68 @@ class Zygote:
             self.process.kill()
 
     def run(self, job: dict, host: CallHost, budgets) -> dict:
-        while self.owed:  # the previous child's wait status: read now, while it is surely there
-            self._control_message(10.0)
-            self.owed -= 1
-        plan, child_end = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
-        out_r, out_w = os.pipe()
+        worker = self._worker(budgets.memory_bytes)
         try:
+            worker.plan.sendall(wire.frame({"t": "job", **job}))
+        except OSError:  # the worker died between plans: start another
+            self.end_worker(kill=True)
+            worker = self._worker(budgets.memory_bytes)
             try:
-                body = wire.frame(job)
+                worker.plan.sendall(wire.frame({"t": "job", **job}))
+            except OSError as exc:
+                raise ZygoteError(f"plan process: {exc}") from None
+        return _Watch(self, worker, host, budgets).run()
+
+    def _worker(self, memory_bytes: int) -> Worker:
+        while self.owed:
+            self.wait_status()
+            self.owed -= 1
+        if self.worker is not None and self.worker.memory_bytes != memory_bytes:
+            self.end_worker(kill=True)
+        if self.worker is None:
+            plan, child_end = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
+            out_r, out_w = os.pipe()
+            try:
+                body = wire.frame({"memory_bytes": memory_bytes})
                 socket.send_fds(self.control, [body[:wire.HEADER.size]], [child_end.fileno(), out_w])
                 self.control.sendall(body[wire.HEADER.size:])
             except OSError as exc:
+                plan.close()
+                os.close(out_r)
                 raise ZygoteError(f"fork server: {exc}") from None
             finally:
                 child_end.close()
                 os.close(out_w)
-            return _Watch(self, plan, out_r, host, budgets).run()
-        finally:
-            plan.close()
-            os.close(out_r)
+            started = self._control_message(10.0)
+            pid = started.get("pid")
+            if not isinstance(pid, int) or pid <= 0:
+                plan.close()
+                os.close(out_r)
+                raise ZygoteError(f"fork server: {started.get('error', 'no plan process')}")
+            self.worker = Worker(pid, plan, out_r, memory_bytes)
+        return self.worker
 
-    def child_pid(self) -> int:
-        started = self._control_message(10.0)
-        child = started.get("pid")
-        if not isinstance(child, int) or child <= 0:
-            raise ZygoteError(f"fork server: {started.get('error', 'no child')}")
-        return child
+    def end_worker(self, kill: bool) -> int | None:
+        """Forget the worker (killing it first if asked); its wait status."""
+        worker, self.worker = self.worker, None
+        if worker is None:
+            return None
+        if kill:
+            worker.kill()
+        worker.close()
+        return self.wait_status()
 
     def wait_status(self) -> int | None:
         message = self._control_message(10.0)
         if "wait" not in message:
-            raise ZygoteError("fork server: no wait status for the plan's process")
+            raise ZygoteError("fork server: no wait status for the plan process")
         return message["wait"]
 
     def _control_message(self, timeout: float) -> dict:
-        self.control.settimeout(timeout)
         try:
             return wire.read_frame(self.control.fileno(), 1 << 16) if _readable(self.control, timeout) else {}
         except (OSError, wire.WireError) as exc:
             raise ZygoteError(f"fork server: {exc}") from None
-        finally:
-            self.control.settimeout(None)
 
 
 def _readable(sock: socket.socket, timeout: float) -> bool:
@@ -214,65 +263,47 @@ def _readable(sock: socket.socket, timeout: float) -> bool:
 
 
 class _Watch:
-    """The host's side of one child: answer its calls, keep its output, kill it at the deadline."""
+    """The host's side of one plan: answer its calls, keep its output, kill its process at the deadline."""
 
-    def __init__(self, zygote: Zygote, plan: socket.socket, out_r: int, host: CallHost, budgets) -> None:
-        self.zygote, self.plan, self.out_r, self.host, self.budgets = zygote, plan, out_r, host, budgets
-        self.child: int | None = None
+    def __init__(self, zygote: Zygote, worker: Worker, host: CallHost, budgets) -> None:
+        self.zygote, self.worker, self.host, self.budgets = zygote, worker, host, budgets
+        self.plan, self.out_r = worker.plan, worker.out_r
         self.reader = wire.FrameReader(budgets.result_bytes)
         self.output = bytearray()
         self.printed: list[str] = []
         self.steps = 0
         self.final: dict | None = None
-        self.verdict: dict | None = None  # set when the host ends the child (deadline, oversize, garbage)
+        self.verdict: dict | None = None  # set when the host ends the plan (deadline, oversize, garbage)
 
     def run(self) -> dict:
-        """Serve the child until it closes its socket or the deadline; the pid and wait status are read from
-        the fork server only when needed (a kill, a child without a result), saving hand-offs per plan."""
-        start = time.monotonic()
-        deadline = start + self.budgets.seconds
+        deadline = time.monotonic() + self.budgets.seconds
         self.host.deadline = deadline
-        control = self.zygote.control
-        open_fds = [self.plan, self.out_r, control]
+        watched = [self.plan, self.out_r]
+        status, alive = None, True
         try:
-            while self.plan in open_fds and self.verdict is None:
+            while self.final is None and self.verdict is None and alive:
                 left = deadline - time.monotonic()
                 if left <= 0:
                     self.verdict = _outcome("budget_exceeded", "TimeBudgetExceeded",
                                             f"the plan ran longer than {self.budgets.seconds} s (its process was killed)")
                     break
-                ready = select.select(open_fds, [], [], left)[0]
-                if control in ready:
-                    self.child = self.zygote.child_pid()
-                    open_fds.remove(control)
+                ready = select.select(watched, [], [], left)[0]
                 if self.out_r in ready and not self._drain_output():
-                    open_fds.remove(self.out_r)
-                if self.plan in ready and not self._receive():
-                    open_fds.remove(self.plan)
-            if self.child is None:
-                self.child = self.zygote.child_pid()
-            if self.verdict is not None:
-                self._kill()
-            if self.verdict is None and self.final is not None:
-                status = None
+                    watched.remove(self.out_r)
+                if self.plan in ready:
+                    alive = self._receive()
+            while self.out_r in watched and select.select([self.out_r], [], [], 0)[0] and self._drain_output():
+                pass
+            if self.verdict is not None or not alive:
+                status = self.zygote.end_worker(kill=True)
+            elif self.final.get("retire"):  # the worker exits by itself; its status is read before the next plan
+                self.zygote.worker = None
+                self.worker.close()
                 self.zygote.owed += 1
-            else:
-                status = self.zygote.wait_status()
         except BaseException:
-            if self.child is not None:
-                self._kill()
+            self.worker.kill()
             raise
-        while self.out_r in open_fds and select.select([self.out_r], [], [], 0)[0] and self._drain_output():
-            pass
         return self._outcome(status)
-
-    def _kill(self) -> None:
-        for kill in (lambda: os.killpg(self.child, signal.SIGKILL), lambda: os.kill(self.child, signal.SIGKILL)):
-            try:
-                kill()
-                return
-            except (ProcessLookupError, PermissionError):
-                continue
 
     def _drain_output(self) -> bool:
         data = os.read(self.out_r, 65536)
@@ -281,8 +312,9 @@ class _Watch:
         return bool(data)
 
     def _receive(self) -> bool:
+        """Read what the plan process sent; False when it closed its socket (it died)."""
         try:
-            data = self.plan.recv(1 << 20)
+            data = self.plan.recv(65536)  # not larger: recv allocates its whole buffer on every call
         except OSError:
             return False
         if not data:
@@ -292,10 +324,13 @@ class _Watch:
         except wire.WireError as exc:
             self.verdict = (_outcome("budget_exceeded", "ResultSizeExceeded", str(exc)) if exc.too_big else
                             _outcome("error", "SandboxProtocolError", f"the plan's process sent {exc}"))
-            return False
+            return True
         for message in messages:
-            self._handle(message)
-        return self.verdict is None
+            if self.final is None and self.verdict is None:
+                self._handle(message)
+        if self.final is not None and (messages[-1] is not self.final or self.reader.buffer):
+            self.verdict = _outcome("error", "SandboxProtocolError", "the plan's process sent more after its result")
+        return True
 
     def _handle(self, message: dict) -> None:
         kind = message.get("t")
@@ -320,15 +355,14 @@ class _Watch:
         try:
             self.plan.sendall(wire.frame(encode_reply(reply)))
         except OSError:
-            pass  # the child is gone; its exit status tells why
+            pass  # the plan process is gone; its exit status tells why
 
     def _outcome(self, status) -> dict:
         output = self.output.decode("utf-8", "replace")
         if self.verdict is not None:
             outcome = self.verdict
         elif self.final is not None and self.final.get("status") in ("ok", "error", "budget_exceeded"):
-            error = self.final.get("error")
-            outcome = {"status": self.final["status"], "error": _clean_error(error)}
+            outcome = {"status": self.final["status"], "error": _clean_error(self.final.get("error"))}
         else:
             outcome = _death(status)
         printed = "".join(self.printed)[:self.budgets.printed]

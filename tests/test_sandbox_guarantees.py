@@ -395,3 +395,19 @@ def test_a_lost_fork_server_is_replaced():
     server.process.wait(timeout=10)
     result, _, _ = run("move('cup', [0.2, 0.2])")
     assert result.status == "ok" and result.isolation == "process"
+
+
+def test_plans_sharing_a_plan_process_do_not_see_each_other():
+    first, _, _ = run("secret = 41\nmove('cup', [0.1, 0.1])")
+    second, _, _ = run("print(secret)")
+    assert first.status == "ok" and second.status == "error" and second.error["type"] == "NameError"
+
+
+def test_after_a_memory_heavy_plan_the_next_plan_gets_a_fresh_process_and_its_full_budget():
+    from reference.sandbox_process import Zygote
+    heavy, _, _ = run("s = 'm' * 99000\nrows = [s + str(i) for i in range(90000)]",
+                      Budgets(memory_bytes=256 << 20, steps=10**8, seconds=30))
+    assert heavy.error["type"] == "MemoryBudgetExceeded" and Zygote.get().worker is None
+    light, _, _ = run("rows = ['r' * 99000 for i in range(1000)]\nprint(len(rows))",
+                      Budgets(memory_bytes=256 << 20, steps=10**8, seconds=30))
+    assert light.status == "ok" and light.printed == "1000\n"
