@@ -1,4 +1,4 @@
-"""`lhref dahlia`, `lhref sandbox run` and `lhref bench table3|table4`: DAHLIA on the tabletop (docs/dahlia.md).
+"""`lhref dahlia` and `lhref bench table3|table4`: DAHLIA on the tabletop (docs/dahlia.md).
 
 The loop is `reference.dahlia`; the world and the LLM are wired in
 `reference.harness.tabletop`. Benchmarks score ground truth (`env.success()`)
@@ -14,13 +14,11 @@ import sys
 from reference import dahlia
 from reference.commands import CommandError
 from reference.harness import files
-from reference.harness.tabletop import make_llm, plan_interface, run_episode, tabletop_env
-from reference.sandbox import run_plan
+from reference.harness.tabletop import make_llm, run_episode, tabletop_env
 
 TABLE3 = ("A", "B", "C", "D", "E", "F", "G", "H", "I", "J")
 TABLE4 = ("G1", "G2", "G3", "G4", "G5", "G6", "G7", "G8", "G9", "G10")
 BENCH_ORDER = ("cap", "planner-only", "random", "full")
-MAX_PLAN_BYTES = 1024 * 1024  # a plan is source code; a megabyte is far beyond any the planner writes
 # DAHLIA Tables III and IV (SR %), printed beside ours.
 PAPER = {
     "cap": [86, 32, 42, 36, 10, 60, 38, 30, 22, 26, 6, 40, 32, 38, 0, 0, 44, 46, 0, 0],
@@ -51,18 +49,6 @@ def register(subparsers) -> None:
     run.add_argument("--images", action="store_true", help="attach the PNGs to the reporter request (for a VLM)")
     run.add_argument("--json", action="store_true", help="print one JSON object")
     run.set_defaults(handler=_dahlia)
-
-    sandbox = subparsers.add_parser("sandbox", help="run a code plan file in the DAHLIA sandbox",
-                                    description="The code-plan sandbox of DAHLIA (docs/sandbox.md).")
-    sub = sandbox.add_subparsers(dest="sandbox_command", metavar="SUBCOMMAND", required=True)
-    plan = sub.add_parser("run", help="run PLAN.py against a task's initial scene",
-                          description="Runs a plan file against the initial scene of TASK/SEED with the API of "
-                                      "DAHLIA Table I only (no LMPs). Exits 0 whatever the plan did.")
-    plan.add_argument("plan", help="the plan file (Python source)")
-    plan.add_argument("--task", required=True, help="task label (required): A-J or G1-G10")
-    plan.add_argument("--seed", type=files.seed_arg, default=0, help="episode seed (default 0)")
-    plan.add_argument("--json", action="store_true", help="print one JSON object")
-    plan.set_defaults(handler=_sandbox_run)
 
 
 def register_bench(bench_subparsers) -> None:
@@ -145,29 +131,6 @@ def episode_account(number: int, episode) -> list[str]:
         lines.append("--- feedback for the next episode:")
         lines += ["    " + line for line in episode.feedback]
     return lines
-
-
-def _sandbox_run(args) -> int:
-    try:
-        code = files.read_text(args.plan, "plan", limit=MAX_PLAN_BYTES)
-    except files.InputError as exc:
-        raise CommandError(str(exc)) from None
-    env = tabletop_env(args.task, args.seed)
-    interface = plan_interface(env.api)
-    outcome = run_plan(code, interface.callables, set(interface.action_names), error_types=interface.error_types)
-    objects = {o["name"]: o["pos"] for o in env.state()["objects"]}  # final positions, hidden objects included
-    report = {**outcome.as_dict(), "objects": dict(sorted(objects.items()))}
-    report.pop("steps", None)
-    if args.json:
-        print(json.dumps(report, sort_keys=True))
-    else:
-        print(f"status: {outcome.status}" + (f" ({outcome.error['type']} at line {outcome.error['line']}: "
-                                             f"{outcome.error['message']})" if outcome.error else ""))
-        for a in outcome.actions:
-            print(f"  line {a['line']}: {a['call']}{tuple(a['args'])}" + ("" if a["ok"] else "  FAILED"))
-        if outcome.printed:
-            print("printed:\n" + outcome.printed.rstrip())
-    return 0
 
 
 def bench_rates(tasks, variants, seeds: int, progress=None, llm_factory=None) -> dict:
