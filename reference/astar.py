@@ -16,11 +16,17 @@ pruned; a valid one gives the node its state, and the search ends when the
 subtask's termination condition holds. Nodes at the depth limit are not
 expanded; once the expansion budget is spent, the nodes already scored are still
 tried. See docs/spec-notes.md, "A* inside a subtask".
+
+`astar_search` is the loop (open list, pop, try, goal test, skips, expand);
+`expand` is one expansion (propose, merge identical samples, sample futures,
+score). Neither builds a trace: `SearchTrace` records what they did, one call
+per event, beside the algorithm.
 """
 
 from __future__ import annotations
 
 import heapq
+import itertools
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -81,6 +87,10 @@ class TTAEvaluation:
         return self.index.score(c.relevant, c.subtask, c.history, c.observation, c.action, c.future_lengths)
 
 
+class UnreadableSubtask(ValueError):
+    """The world cannot read the subtask text (its ``subtask_done`` raised ValueError): the node fails (G2)."""
+
+
 @dataclass(frozen=True)
 class SearchConfig:
     candidates: int = K_CANDIDATES
@@ -88,6 +98,15 @@ class SearchConfig:
     max_expansions: int = MAX_EXPANSIONS
     future_samples: int = FUTURE_SAMPLES
     temperature: float = SAMPLING_TEMPERATURE
+
+    def __post_init__(self) -> None:
+        for name in ("candidates", "max_depth", "max_expansions", "future_samples"):
+            value = getattr(self, name)
+            if not isinstance(value, int) or isinstance(value, bool) or value < 1:
+                raise ValueError(f"search config: {name} must be an integer >= 1, got {value!r}")
+        if isinstance(self.temperature, bool) or not isinstance(self.temperature, (int, float)) \
+                or not 0 <= self.temperature < float("inf"):
+            raise ValueError(f"search config: temperature must be a finite number >= 0, got {self.temperature!r}")
 
     def as_dict(self) -> dict:
         return {"candidates": self.candidates, "max_depth": self.max_depth, "max_expansions": self.max_expansions,
@@ -101,6 +120,7 @@ class SearchNode:
     depth: int  # number of actions on the path, this one included
     score: Score | None = None
     state: Any = None  # known once the action has been tried (or at the root)
+    future_lengths: tuple[int, ...] | None = None  # Eq. 7's samples, when the evaluation asked for them
 
     def path(self) -> list[str]:
         actions, node = [], self
@@ -123,74 +143,138 @@ class SearchResult:
     reason: str = ""  # why the search stopped
 
 
+class SearchTrace:
+    """What the search did, recorded beside it: expansions, tries, unparseable LLM lines."""
+
+    def __init__(self, start_state: Any) -> None:
+        self.result = SearchResult(False, [], start_state)
+
+    def rejected(self, lines: int) -> None:
+        self.result.rejected_lines += lines
+
+    def expanded(self, node: SearchNode, children: list[SearchNode]) -> None:
+        self.result.expansions.append({"history": node.path(), "candidates": [
+            {"action": child.action,
+             "future_lengths": None if child.future_lengths is None else list(child.future_lengths),
+             **child.score.as_dict()} for child in children]})
+
+    def tried(self, node: SearchNode, f_value: float, ok: bool, reason: str | None) -> None:
+        self.result.tried += 1
+        self.result.valid += int(ok)
+        self.result.tries.append({"history": node.parent.path(), "action": node.action, "f": f_value,
+                                  "valid": ok, "reason": reason})
+
+    def finish(self, reason: str, success: bool, goal_node: SearchNode | None = None) -> SearchResult:
+        """The result; on success by search, ``goal_node``'s path and state (already done: none, the start state)."""
+        self.result.success, self.result.reason = success, reason
+        if goal_node is not None:
+            self.result.actions, self.result.state = goal_node.path(), goal_node.state
+        return self.result
+
+
+@dataclass(frozen=True)
+class SubtaskSearch:
+    """Everything an expansion needs besides the node: the request context, D_rel and the evaluation."""
+
+    world: SubtaskWorld
+    llm: LLM
+    goal: str
+    subtask: str
+    seed: int
+    config: SearchConfig
+    evaluation: Evaluation
+    relevant: Relevant
+
+
 def astar_search(world: SubtaskWorld, llm: LLM, index: ExpertIndex, goal: str, subtask: str, state: Any,
                  seed: int = 0, config: SearchConfig = SearchConfig(),
                  evaluation: Evaluation | None = None) -> SearchResult:
     """Search for actions that complete ``subtask`` from ``state`` (TTA* Sec. III-B).
 
     ``evaluation`` orders the open list; the default is TTA*'s f = g + h (the ablations of
-    Table II are other evaluations, in `reference.baselines`).
+    Table II are other evaluations, in `reference.baselines`). Raises `UnreadableSubtask`
+    when the world cannot read ``subtask``.
     """
-    evaluation = evaluation or TTAEvaluation(index)
-    result = SearchResult(False, [], state)
-    if world.subtask_done(state, subtask):  # an already-satisfied subtask costs nothing
-        result.success, result.reason = True, "already done"
-        return result
+    trace = SearchTrace(state)
+    try:
+        already_done = world.subtask_done(state, subtask)
+    except ValueError as exc:
+        raise UnreadableSubtask(str(exc)) from exc
+    if already_done:
+        return trace.finish("already done", success=True)  # an already-satisfied subtask costs nothing
     relevant = index.relevant(subtask, world.observation_text(state))  # D_rel, once per subtask search
-    open_list: list[tuple[float, int, SearchNode]] = []
-    counter = 0
+    task = SubtaskSearch(world, llm, goal, subtask, seed, config, evaluation or TTAEvaluation(index), relevant)
 
-    def expand(node: SearchNode) -> None:
-        nonlocal counter
-        history, observation = node.path(), world.observation_text(node.state)
-        request = LLMRequest(prompts.propose_actions_prompt(goal, subtask, observation, history),
-                             "propose_actions", config.candidates, config.temperature, seed)
-        votes: dict[str, int] = {}  # identical samples are one candidate, in order of first appearance
-        for text in llm.complete(request).texts:
-            action, rejected = parse_action(text)
-            result.rejected_lines += len(rejected) or int(action is None)  # an empty answer is one bad line
-            if action is not None:
-                votes[action] = votes.get(action, 0) + 1
-        entry = {"history": history, "candidates": []}
-        for action, count in votes.items():
-            lengths = None
-            if evaluation.needs_futures:
-                futures = llm.complete(LLMRequest(prompts.future_prompt(goal, subtask, observation, history, action),
-                                                  "future", config.future_samples, config.temperature, seed))
-                lengths = []
-                for text in futures.texts:
-                    length, rejected = parse_future(text)
-                    result.rejected_lines += len(rejected)
-                    if length is not None:
-                        lengths.append(length)
-                lengths = tuple(lengths)
-            child_score = evaluation.score(Candidate(relevant, subtask, tuple(history), observation, action, count,
-                                                     config.candidates, lengths))
-            child = SearchNode(action, node, node.depth + 1, child_score)
-            heapq.heappush(open_list, (child_score.f, counter, child))  # ties: first proposed first
-            counter += 1
-            entry["candidates"].append({"action": action, "future_lengths": None if lengths is None else list(lengths),
-                                        **child_score.as_dict()})
-        result.expansions.append(entry)
+    open_list: list[tuple[float, int, SearchNode]] = []  # ordered by (f, insertion counter)
+    insertion = itertools.count()  # ties: first proposed first
 
-    expand(SearchNode(None, None, 0, state=state))
+    def push_children(node: SearchNode) -> None:
+        children = expand(node, task, trace)
+        trace.expanded(node, children)
+        for child in children:
+            heapq.heappush(open_list, (child.score.f, next(insertion), child))
+
+    expansions = 1
+    push_children(SearchNode(None, None, 0, state=state))
     while open_list:
         f_value, _, node = heapq.heappop(open_list)
-        ok, new_state, reason = world.attempt(node.parent.state, node.action)  # tried on the parent's snapshot
-        result.tried += 1
-        result.tries.append({"history": node.parent.path(), "action": node.action, "f": f_value,
-                             "valid": ok, "reason": reason})
+        ok, new_state, reason = world.attempt(node.parent.state, node.action)  # on the parent's snapshot
+        trace.tried(node, f_value, ok, reason)
         if not ok:
             continue  # invalid: counted against Exec and pruned
-        result.valid += 1
         node.state = new_state
         if world.subtask_done(new_state, subtask):
-            result.success, result.actions, result.state, result.reason = True, node.path(), new_state, "done"
-            return result
+            return trace.finish("done", success=True, goal_node=node)
         if node.depth >= config.max_depth:
             continue  # at the depth limit: not expanded
-        if len(result.expansions) >= config.max_expansions:
+        if expansions >= config.max_expansions:
             continue  # budget spent: only nodes already scored are still tried
-        expand(node)
-    result.reason = "expansion budget spent" if len(result.expansions) >= config.max_expansions else "open list empty"
-    return result
+        push_children(node)
+        expansions += 1
+    return trace.finish("expansion budget spent" if expansions >= config.max_expansions else "open list empty",
+                        success=False)
+
+
+def expand(node: SearchNode, task: SubtaskSearch, trace: SearchTrace) -> list[SearchNode]:
+    """One expansion: k proposals, identical ones merged, each candidate scored (with Eq. 7's futures)."""
+    history, observation = node.path(), task.world.observation_text(node.state)
+    votes = propose(task, observation, history, trace)
+    children = []
+    for action, count in votes.items():
+        lengths = sample_future_lengths(task, observation, history, action, trace) \
+            if task.evaluation.needs_futures else None
+        score = task.evaluation.score(Candidate(task.relevant, task.subtask, tuple(history), observation, action,
+                                                count, task.config.candidates, lengths))
+        children.append(SearchNode(action, node, node.depth + 1, score, future_lengths=lengths))
+    return children
+
+
+def propose(task: SubtaskSearch, observation: str, history: list[str], trace: SearchTrace) -> dict[str, int]:
+    """Sec. III-B "the LLM proposes a set of candidate actions": one request with n = k.
+
+    Each sample's first script line is its action; identical actions are one
+    candidate with a vote count, in order of first appearance.
+    """
+    request = LLMRequest(prompts.propose_actions_prompt(task.goal, task.subtask, observation, history),
+                         "propose_actions", task.config.candidates, task.config.temperature, task.seed)
+    votes: dict[str, int] = {}
+    for text in task.llm.complete(request).texts:
+        action, rejected = parse_action(text)
+        trace.rejected(len(rejected) or int(action is None))  # an empty answer is one bad line
+        if action is not None:
+            votes[action] = votes.get(action, 0) + 1
+    return votes
+
+
+def sample_future_lengths(task: SubtaskSearch, observation: str, history: list[str], action: str,
+                          trace: SearchTrace) -> tuple[int, ...]:
+    """Eq. 7's |LLM(obs(s_n), a, G)|_i: one request with n = m; unparseable samples are left out."""
+    request = LLMRequest(prompts.future_prompt(task.goal, task.subtask, observation, history, action),
+                         "future", task.config.future_samples, task.config.temperature, task.seed)
+    lengths = []
+    for text in task.llm.complete(request).texts:
+        length, rejected = parse_future(text)
+        trace.rejected(len(rejected))
+        if length is not None:
+            lengths.append(length)
+    return tuple(lengths)

@@ -23,10 +23,19 @@ NO_FUTURE_COST = 1.0  # Eq. 7 with no parseable future sequence: the remaining c
 
 
 def norm(x: float) -> float:
-    """TTA* Eq. 8: Norm(x) = 1 - exp(-(x / 8)^3), mapping a length x >= 0 into [0, 1)."""
-    if x < 0:
-        raise ValueError(f"norm: a length cannot be negative, got {x!r}")
-    return 1.0 - math.exp(-((x / NORM_SCALE) ** 3))
+    """TTA* Eq. 8: Norm(x) = 1 - exp(-(x / 8)^3) for a mean length x >= 0.
+
+    Mathematically in [0, 1); in floating point it reaches 1.0 once exp underflows
+    the last bit (x >= about 26, e.g. ``norm(27.0) == 1.0``), so the computed range is
+    [0, 1]. Huge x gives 1.0 rather than an overflow; NaN and negative x are refused.
+    """
+    if not x >= 0:  # also refuses NaN
+        raise ValueError(f"norm: a length must be a number >= 0, got {x!r}")
+    try:
+        cube = (x / NORM_SCALE) ** 3
+    except OverflowError:  # x / 8 beyond about 5e102: exp(-cube) is 0 long before
+        return 1.0
+    return 1.0 - math.exp(-cube)
 
 
 def softmax_weights(similarities: Sequence[float], temperature: float = TEMPERATURE) -> list[float]:

@@ -1,14 +1,16 @@
 """TTA* task tree: Algorithms 1-3 of the paper (Sec. III-A), line for line.
 
     construct(plans)                                    Alg. 1  Task Tree Construct, FindMatch
+    order_by_agreement(root, plans)                     Sec. III-A "the main trunk ... where most planners agree"
     expand(root, is_failure_prone, propose_alternatives) Alg. 2  Task Tree Expansion, FindFailures
     execute(root, run_subtask)                           Alg. 3  Recursive Execution with Backtracking
+    execute_loop(root, run_subtask)                      Alg. 3  the same visits without recursion (any size)
 
 The tree is a first-child / next-sibling tree, as in the pseudo-code. The module
 knows no world and no LLM: Alg. 2's ``IsFailureProne`` and ``LLM.Generate`` and
 Alg. 3's ``AStarExecute`` are callables passed in. Comments ``# l.N`` mark the
 pseudo-code line a statement implements. Decisions the paper leaves open are
-numbered D1-D5 here and explained in docs/spec-notes.md.
+numbered D1-D9 here and explained in docs/spec-notes.md.
 """
 
 from __future__ import annotations
@@ -97,6 +99,40 @@ def find_match(parent_node: Node, subtask: str) -> Node | None:
             return child_node  # l.22
         child_node = child_node.next_sibling  # l.24
     return None  # l.26
+
+
+def order_by_agreement(root_node: Node, plans: Sequence[Plan]) -> Node:
+    """TTA* Sec. III-A: make the leftmost branch the path where most planners agree (D9).
+
+    "The main trunk of the tree shows the path where most planners agree" and "the leftmost
+    branch is used as the default execution path": after Alg. 1, every node's children are
+    ordered by how many of ``plans`` pass through them, most first; equal counts keep Alg. 1's
+    order (first appearance). ``plans`` must be the list ``root_node`` was constructed from.
+    """
+    validate_plans(plans, "plans")
+    votes: dict[int, int] = {}  # id(node) -> plans through it; identity only, never on an output path
+    for i, plan in enumerate(plans):
+        node = root_node
+        for subtask in plan:
+            node = find_match(node, subtask)
+            if node is None:
+                raise TaskTreeError(f"plans[{i}]: {subtask!r} is not in the tree; construct it from these plans")
+            votes[id(node)] = votes.get(id(node), 0) + 1
+    stack = [root_node]
+    while stack:
+        parent = stack.pop()
+        ranked = sorted(parent.children(), key=lambda child: -votes.get(id(child), 0))  # stable: ties keep order
+        _relink_children(parent, ranked)
+        stack.extend(ranked)
+    return root_node
+
+
+def _relink_children(parent: Node, children: Sequence[Node]) -> None:
+    parent.first_child = children[0] if children else None
+    for left, right in zip(children, children[1:]):
+        left.next_sibling = right
+    if children:
+        children[-1].next_sibling = None
 
 
 # --------------------------------------------------------------------------- Alg. 2
@@ -218,38 +254,41 @@ class ExecutionResult:
 
 
 def execute(root_node: Node, run_subtask: Callable[[Node], bool]) -> ExecutionResult:
-    """TTA* Alg. 3 l.1-16 EXECUTE, recursive as written, with explored marks (D2).
+    """TTA* Alg. 3 l.1-16 EXECUTE, recursive as written, with l.14 read as FindFallback(node) (D2).
 
     ``run_subtask(node)`` is the paper's ``AStarExecute(node)``: it runs the
     node's subtask in the world and returns True on success. The root carries no
     subtask and is never run: execution starts at its first child, and a root
-    without children is SUCCESS with no visits (D1). Every node runs at most
-    once; ``find_fallback`` skips explored nodes. The world is never rolled back:
-    subtasks done before a backtrack stay done (D3).
+    without children is SUCCESS with no visits (D1). The world is never rolled
+    back: subtasks done before a backtrack stay done (D3).
 
-    The recursion is as deep as the number of visits; `execute_loop` is the
-    equivalent iterative form (a property test checks they agree).
+    FindFallback is the next branch to the right (`find_fallback`). The climb to
+    "the nearest ancestor with an unexplored branch" is the recursion unwinding:
+    a failed subtree returns FAILURE to its parent's l.11, whose l.14 then tries
+    the parent's own next branch. The paper's l.14 reads
+    ``FindFallback(node.first_child)``; taken literally it stops after a subtree
+    fails instead of trying the node's right siblings (the counterexample of D2).
+
+    The recursion is as deep as the number of visits, so Python's recursion
+    limit caps it near 1,000 visits; `execute_loop` visits the same nodes on a
+    tree of any size (property tests check they agree), and the agent uses it.
     """
     validate_tree(root_node)
-    explored: set[int] = set()  # id() of visited nodes; identity only, never on an output path
     visits: list[Node] = []
     outcomes: list[bool] = []
 
     def execute_node(node: Node | None) -> Status:
         if node is None:  # l.2
             return Status.FAILURE
-        explored.add(id(node))
-        succeeded = _run(run_subtask, node)  # l.4 status <- AStarExecute(node)
-        visits.append(node)
-        outcomes.append(succeeded)
+        succeeded = _run(run_subtask, node, visits, outcomes)  # l.4 status <- AStarExecute(node)
         if not succeeded:  # l.5
-            fallback = find_fallback(node, explored)  # l.6
+            fallback = find_fallback(node)  # l.6
             return execute_node(fallback)  # l.7
         if node.is_leaf:  # l.9
             return Status.SUCCESS
         if execute_node(node.first_child) is Status.SUCCESS:  # l.11
             return Status.SUCCESS  # l.12
-        fallback = find_fallback(node.first_child, explored)  # l.14 (null by now: D2)
+        fallback = find_fallback(node)  # l.14 (the paper: FindFallback(node.first_child); D2)
         return execute_node(fallback)  # l.15
 
     if root_node.is_leaf:
@@ -258,56 +297,60 @@ def execute(root_node: Node, run_subtask: Callable[[Node], bool]) -> ExecutionRe
     return ExecutionResult(status, visits, outcomes)
 
 
-def find_fallback(node: Node, explored: set[int]) -> Node | None:
-    """TTA* Alg. 3 FindFallback: the nearest unexplored branch to the right (D2).
+def find_fallback(node: Node) -> Node | None:
+    """TTA* Alg. 3 l.6, l.14 FindFallback: "the next branch" (Sec. III-A), the node's right sibling.
 
-    The first unexplored right sibling of ``node``; failing that, of its parent,
-    and so on up to (not including) the root; None when every branch is explored.
-    This is the paper's 'backtracks to the nearest ancestor with an unexplored
-    branch and continues with the next branch' (Sec. III-A).
+    Execution goes left to right, so a right sibling is always unexplored; None
+    when the node is its parent's last child (D2).
     """
-    while node is not None and node.parent is not None:
-        sibling = node.next_sibling
-        while sibling is not None:
-            if id(sibling) not in explored:
-                return sibling
-            sibling = sibling.next_sibling
+    return node.next_sibling
+
+
+def next_branch(node: Node) -> Node | None:
+    """Where Alg. 3 goes after ``node`` fails, with the recursion's unwinding made explicit (D2).
+
+    ``find_fallback(node)``; when that is null, Execute returns FAILURE to the
+    parent's l.11 and l.14 takes ``find_fallback(parent)``; and so on up to the
+    root's children. None when no branch is left: the task has failed.
+    """
+    while node.parent is not None:
+        fallback = find_fallback(node)
+        if fallback is not None:
+            return fallback
         node = node.parent
     return None
 
 
 def execute_loop(root_node: Node, run_subtask: Callable[[Node], bool]) -> ExecutionResult:
-    """Alg. 3 in iterative form (D2): the same visits as `execute`, with no recursion.
+    """TTA* Alg. 3 in iterative form (D2): the same visits as `execute`, on a tree of any size.
 
     Start at the root's first child; after a success descend to the first child
     (a success at a leaf ends with SUCCESS); after a failure go to
-    ``find_fallback``; no fallback ends with FAILURE.
+    ``next_branch``; no branch left ends with FAILURE.
     """
     validate_tree(root_node)
-    explored: set[int] = set()
     visits: list[Node] = []
     outcomes: list[bool] = []
     node = root_node.first_child
     if node is None:
-        return ExecutionResult(Status.SUCCESS, visits, outcomes)
+        return ExecutionResult(Status.SUCCESS, visits, outcomes)  # D1
     while node is not None:
-        explored.add(id(node))
-        succeeded = _run(run_subtask, node)
-        visits.append(node)
-        outcomes.append(succeeded)
-        if succeeded:
+        if _run(run_subtask, node, visits, outcomes):
             if node.is_leaf:
                 return ExecutionResult(Status.SUCCESS, visits, outcomes)
             node = node.first_child
         else:
-            node = find_fallback(node, explored)
+            node = next_branch(node)
     return ExecutionResult(Status.FAILURE, visits, outcomes)
 
 
-def _run(run_subtask: Callable[[Node], bool], node: Node) -> bool:
+def _run(run_subtask: Callable[[Node], bool], node: Node, visits: list[Node], outcomes: list[bool]) -> bool:
+    """Run one node's subtask and record the visit."""
     outcome = run_subtask(node)
     if not isinstance(outcome, bool):
         raise TaskTreeError(f"run_subtask({node.subtask!r}) returned {outcome!r}, expected True or False")
+    visits.append(node)
+    outcomes.append(outcome)
     return outcome
 
 

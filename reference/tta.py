@@ -2,12 +2,17 @@
 
     1. "We use the LLM to act as multiple planners with different styles" (Sec. III-A): one
        `plan` request per planner style, parsed into subtask sequences.
-    2. Alg. 1 merges them into a task tree (`task_tree.construct`).
-    3. Alg. 2 gives every failure-prone node alternative branches from one `alternatives`
-       request per target (`task_tree.expand`).
-    4. Alg. 3 executes the tree depth first with backtracking (`task_tree.execute`); running a
-       node is the subtask A* of Sec. III-B (`astar.astar_search`) from the current world state,
-       and a node succeeds when the A* reaches the subtask's termination condition.
+    2. Alg. 1 merges them into a task tree (`task_tree.construct`), and the siblings are ordered
+       so that the leftmost branch is where most planners agree (`task_tree.order_by_agreement`, D9).
+    3. Alg. 2 gives every failure-prone node (an ``Acquire`` with a location, G1) alternative
+       branches from one `alternatives` request per target (`task_tree.expand`).
+    4. Alg. 3 executes the tree depth first with backtracking (`task_tree.execute_loop`, the
+       recursion-free form of `task_tree.execute`, so any tree size is safe); running a node is the
+       subtask A* of Sec. III-B (`astar.astar_search`) from the current world state, and a node
+       succeeds when the A* reaches the subtask's termination condition.
+
+With no subtask in any plan there is no tree to execute: the episode's status is FAILURE with no
+visits (G5), not Alg. 3's SUCCESS of an empty tree (D1).
 
 The world never rolls back (D3): each successful subtask leaves the world in its found state.
 """
@@ -19,17 +24,37 @@ from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 from reference import metrics, prompts
-from reference.astar import Evaluation, SearchConfig, astar_search
+from reference.astar import Evaluation, SearchConfig, UnreadableSubtask, astar_search
 from reference.expert import ExpertIndex
 from reference.llm import LLM, LLMRequest
 from reference.parsing import parse_alternatives, parse_plan
-from reference.task_tree import Node, construct, execute, expand, failure_prone_types, find_failures, leftmost_path
+from reference.task_tree import (Node, Status, construct, execute_loop, expand, find_failures, leftmost_path,
+                                 order_by_agreement, subtask_type)
 from reference.tree_format import node_ids, tree_to_json
 
 PLANNER_STYLES = tuple(prompts.PLANNER_STYLES)  # three planners, one request each
 PLAN_TEMPERATURE = 0.7  # planners are samples of one model, so T > 0 (not given in the paper)
 ALTERNATIVES_PER_TARGET = 2  # "a plate may also appear in a cabinet or on a table" (Sec. III-A)
 FAILURE_PRONE_TYPES = ("Acquire",)  # "actions whose success depends on uncertain object existence or location"
+
+
+def located_subtask_rule(types: Sequence[str]) -> Callable[[str], bool]:
+    """The paper's "predefined action-type rules" as the world states them (G1, H16).
+
+    A subtask is failure-prone when its type is one of ``types`` and it names a
+    location: a second argument, the slot Alg. 2's alternatives replace.
+    ``Acquire(plate, fridge)`` is failure-prone; ``Acquire(plate)`` is not.
+    """
+    wanted = frozenset(types)
+    return lambda subtask: subtask_type(subtask) in wanted and len(subtask_arguments(subtask)) >= 2
+
+
+def subtask_arguments(subtask: str) -> list[str]:
+    """The comma-separated arguments between a subtask's first '(' and its last ')', stripped; [] without them."""
+    opening, closing = subtask.find("("), subtask.rfind(")")
+    if opening < 0 or closing < opening:
+        return []
+    return [a.strip(" \t") for a in subtask[opening + 1:closing].split(",") if a.strip(" \t")]
 
 
 class HouseholdWorld(Protocol):
@@ -131,8 +156,8 @@ def run_tta(goal: str, world: HouseholdWorld, state: Any, llm: LLM, index: Exper
     ablations pass their own, see `reference.baselines`).
     """
     plans, rejected = propose_plans(llm, goal, world.observation_text(state), config, seed)
-    root = construct(plans)  # Alg. 1
-    is_failure_prone = failure_prone_types(config.failure_prone)
+    root = order_by_agreement(construct(plans), plans)  # Alg. 1, then the trunk by agreement (D9)
+    is_failure_prone = located_subtask_rule(config.failure_prone)
     targets: list[Node] = []
     find_failures(root, targets, is_failure_prone)
     target_ids = [node_ids(root)[id(t)] for t in targets]
@@ -145,7 +170,7 @@ def run_tta(goal: str, world: HouseholdWorld, state: Any, llm: LLM, index: Exper
     def run_subtask(node: Node) -> bool:  # Alg. 3 l.4 AStarExecute(node)
         try:
             result = astar_search(world, llm, index, goal, node.subtask, current[0], seed, config.search, evaluation)
-        except ValueError as exc:  # the world cannot read this subtask: the node fails
+        except UnreadableSubtask as exc:  # the world cannot read this subtask: the node fails (G2)
             runs.append(SubtaskRun(ids[id(node)], node.subtask, False, [], 0, 0, f"invalid subtask: {exc}"))
             return False
         counter[0] += result.rejected_lines
@@ -155,10 +180,13 @@ def run_tta(goal: str, world: HouseholdWorld, state: Any, llm: LLM, index: Exper
                                result.valid, result.reason, result.expansions, result.tries))
         return result.success
 
-    status = execute(root, run_subtask)  # Alg. 3
+    if root.is_leaf:
+        status = Status.FAILURE  # G5: no planner proposed a subtask; nothing was done
+    else:
+        status = execute_loop(root, run_subtask).status  # Alg. 3
     satisfied, total = world.goal_status(current[0])
     tried = sum(r.tried for r in runs)
     valid = sum(r.valid for r in runs)
     return TTAResult(metrics.success(satisfied, total), metrics.goal_condition_rate(satisfied, total),
                      metrics.execution_rate(valid, tried), plans, target_ids, tree_to_json(root), runs,
-                     status.status.value, counter[0], current[0])
+                     status.value, counter[0], current[0])

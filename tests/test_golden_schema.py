@@ -64,7 +64,7 @@ def test_the_schema_rejects_malformed_cases(broken):
 
 
 @pytest.mark.skipif(shutil.which("node") is None, reason="node is not installed")
-@pytest.mark.parametrize("suite", ["task_tree.construct", "task_tree.expand", "task_tree.execute"])
+@pytest.mark.parametrize("suite", ["task_tree.construct", "task_tree.trunk", "task_tree.expand", "task_tree.execute"])
 def test_the_worked_javascript_port_passes_the_task_tree_suites(suite):
     docs = [json.loads(p.read_text(encoding="utf-8")) for p in sorted((GOLDEN / suite).glob("*.json"))]
     stdin = "".join(json.dumps(d["input"]) + "\n" for d in docs)

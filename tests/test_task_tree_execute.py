@@ -1,6 +1,8 @@
-"""TTA* Alg. 3 (execute / find_fallback): invariants, both forms, and the Fig. 2 backtrack."""
+"""TTA* Alg. 3 (execute / find_fallback / next_branch): invariants, both forms, the D2 counterexample, Fig. 2."""
 
 from hypothesis import given
+
+import pytest
 
 from reference import examples
 from reference.task_tree import (
@@ -11,6 +13,7 @@ from reference.task_tree import (
     expand,
     failure_prone_types,
     find_fallback,
+    next_branch,
     leftmost_path,
 )
 from reference.testing import trees_with_outcomes
@@ -61,15 +64,13 @@ def test_success_iff_some_path_is_all_true_and_then_the_last_visit_is_its_leaf(c
 def test_after_a_failure_the_next_visit_is_the_fallback(case):
     tree, outcomes = case
     _, ids, result = run(tree, outcomes)
-    explored = set()
     for i, (node, ok) in enumerate(zip(result.visits, result.outcomes)):
-        explored.add(id(node))
         following = result.visits[i + 1] if i + 1 < len(result.visits) else None
         if ok:
             if not node.is_leaf:
                 assert following is node.first_child
         else:
-            assert following is find_fallback(node, explored)
+            assert following is next_branch(node)
 
 
 @given(trees_with_outcomes())
@@ -127,3 +128,60 @@ def test_a_long_failing_sibling_chain_runs_in_loop_form():
     root = construct([[f"Acquire(x{i}, y)"] for i in range(3000)])
     result = execute_loop(root, lambda node: False)
     assert result.status is Status.FAILURE and len(result.visits) == 3000
+
+
+def test_a_long_failing_sibling_chain_overflows_the_recursive_form_only():
+    root = construct([[f"Acquire(x{i}, y)"] for i in range(1500)])
+    with pytest.raises(RecursionError):
+        execute(root, lambda node: False)
+    assert execute_loop(root, lambda node: False).status is Status.FAILURE
+
+
+def test_a_1500_deep_chain_runs_in_loop_form():
+    root = construct([[f"Step({i})" for i in range(1500)]])
+    result = execute_loop(root, lambda node: True)
+    assert result.status is Status.SUCCESS and len(result.visits) == 1500
+    failing_bottom = execute_loop(root, lambda node: node.first_child is not None)
+    assert failing_bottom.status is Status.FAILURE and len(failing_bottom.visits) == 1500
+
+
+def _literal_alg3(root, run_subtask):
+    """Alg. 3 exactly as printed: FindFallback = the next unexplored sibling, l.14 on node.first_child."""
+    visits = []
+
+    def find_fallback_literal(node):
+        return node.next_sibling  # left to right: every right sibling is unexplored
+
+    def execute_node(node):
+        if node is None:
+            return Status.FAILURE
+        visits.append(node.subtask)
+        if not run_subtask(node):
+            return execute_node(find_fallback_literal(node))
+        if node.is_leaf:
+            return Status.SUCCESS
+        if execute_node(node.first_child) is Status.SUCCESS:
+            return Status.SUCCESS
+        return execute_node(find_fallback_literal(node.first_child))
+
+    return execute_node(root.first_child), visits
+
+
+def test_the_d2_counterexample_literal_alg3_stops_before_c_ours_reaches_it():
+    """root -> [A(a1), B(b1), C]: A ok, a1 fails, B ok, b1 fails. Sec. III-A: 'The search terminates
+    unsuccessfully only when all possible paths in the task tree have been exhausted', so C must run."""
+    root = construct([["A", "a1"], ["B", "b1"], ["C"]])
+    outcome = {"A": True, "a1": False, "B": True, "b1": False, "C": True}
+    literal_status, literal_visits = _literal_alg3(root, lambda n: outcome[n.subtask])
+    assert literal_status is Status.FAILURE and literal_visits == ["A", "a1"]
+    for form in (execute, execute_loop):
+        result = form(root, lambda n: outcome[n.subtask])
+        assert result.status is Status.SUCCESS
+        assert [n.subtask for n in result.visits] == ["A", "a1", "B", "b1", "C"]
+
+
+def test_find_fallback_is_the_right_sibling():
+    root = construct([["A", "a1"], ["B"]])
+    a = root.first_child
+    assert find_fallback(a) is a.next_sibling and find_fallback(a.first_child) is None
+    assert next_branch(a.first_child) is a.next_sibling and next_branch(a.next_sibling) is None

@@ -1,4 +1,4 @@
-// A complete port of TTA* Algorithms 1-3 (the task_tree.* golden suites) in plain JavaScript.
+// A complete port of TTA* Algorithms 1-3 and the trunk by agreement (the task_tree.* golden suites) in plain JavaScript.
 // Usage: node task_tree_port.mjs SUITE < inputs.jsonl > outputs.jsonl   (one input object per line)
 // It is the worked example of docs/porting.md: no dependencies, checked against fixtures/golden/.
 import { createInterface } from "node:readline";
@@ -16,6 +16,20 @@ function construct(plans) {                       // Alg. 1
       current = match;
     }
   }
+  return root;
+}
+
+function trunk(plans) {                           // D9: siblings by plans through them, ties in order
+  const root = construct(plans), votes = new Map();
+  for (const plan of plans) {
+    let current = root;
+    for (const subtask of plan) {
+      current = current.children.find((c) => c.subtask === subtask);
+      votes.set(current, (votes.get(current) ?? 0) + 1);
+    }
+  }
+  const order = (n) => { n.children.sort((a, b) => votes.get(b) - votes.get(a)); n.children.forEach(order); };
+  order(root);                                    // Array.prototype.sort is stable
   return root;
 }
 
@@ -44,21 +58,20 @@ function expand({ tree, failure_prone_types, alternatives }) {     // Alg. 2
   return { targets: targets.map((t) => t.id), tree: plain(root) };
 }
 
-function execute({ tree, outcomes }) {            // Alg. 3 in loop form, with explored marks
+function execute({ tree, outcomes }) {            // Alg. 3 in loop form (spec-notes D2)
   const [root] = withIds(tree);
-  const explored = new Set(), visits = [];
-  const fallback = (n) => {
+  const visits = [];
+  const nextBranch = (n) => {                     // the right sibling, else the parent's, and so on up
     for (; n.parent !== null; n = n.parent) {
-      const siblings = n.parent.children;
-      const next = siblings.slice(siblings.indexOf(n) + 1).find((s) => !explored.has(s));
+      const siblings = n.parent.children, next = siblings[siblings.indexOf(n) + 1];
       if (next) return next;
     }
     return null;
   };
   if (root.children.length === 0) return { status: "SUCCESS", visits };
   for (let n = root.children[0]; n !== null;) {
-    explored.add(n); visits.push(n.id);
-    if (!outcomes[n.id]) { n = fallback(n); continue; }
+    visits.push(n.id);
+    if (!outcomes[n.id]) { n = nextBranch(n); continue; }
     if (n.children.length === 0) return { status: "SUCCESS", visits };
     n = n.children[0];
   }
@@ -67,6 +80,7 @@ function execute({ tree, outcomes }) {            // Alg. 3 in loop form, with e
 
 const run = {
   "task_tree.construct": ({ plans }) => ({ tree: construct(plans) }),
+  "task_tree.trunk": ({ plans }) => ({ tree: trunk(plans) }),
   "task_tree.expand": expand,
   "task_tree.execute": execute,
 }[process.argv[2]];

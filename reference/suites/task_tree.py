@@ -1,4 +1,4 @@
-"""Golden suites task_tree.construct, task_tree.expand, task_tree.execute (TTA* Alg. 1-3).
+"""Golden suites task_tree.construct, task_tree.trunk, task_tree.expand, task_tree.execute (TTA* Alg. 1-3).
 
 Each suite is a runner (input -> expected, the contract documented in
 fixtures/golden/README.md) and its cases: hand-written edge cases first, then
@@ -12,11 +12,12 @@ from reference.suites import _random_trees as random_trees
 from reference.task_tree import (
     TaskTreeError,
     construct,
-    execute,
+    execute_loop,
     expand,
     failure_prone_types,
     find_failures,
     leftmost_path,
+    order_by_agreement,
 )
 from reference import examples
 from reference.tree_format import node_ids, nodes_by_id, preorder, tree_from_json, tree_to_json
@@ -24,6 +25,7 @@ from reference.tree_format import node_ids, nodes_by_id, preorder, tree_from_jso
 RANDOM_CASES = 15
 
 ALG1 = ("TTA* Alg. 1 l.1-27", "We merge nodes that have the same parent and content.")
+TRUNK = ("TTA* Sec. III-A", "The main trunk of the tree shows the path where most planners agree.")
 ALG2 = ("TTA* Alg. 2 l.1-23",
         "This inference leads to the creation of new plan branches, which are added as right siblings to the original node")
 ALG3 = ("TTA* Alg. 3 l.1-16",
@@ -47,6 +49,13 @@ def run_construct(data: dict) -> dict:
     """{"plans": [[str]]} -> {"tree": tree}."""
     _require(data, ("plans",))
     return {"tree": tree_to_json(construct(data["plans"]))}
+
+
+def run_trunk(data: dict) -> dict:
+    """{"plans": [[str]]} -> {"tree": tree}: Alg. 1, then siblings ordered by agreement (D9)."""
+    _require(data, ("plans",))
+    root = construct(data["plans"])
+    return {"tree": tree_to_json(order_by_agreement(root, data["plans"]))}
 
 
 def run_expand(data: dict) -> dict:
@@ -91,7 +100,7 @@ def run_execute(data: dict) -> dict:
             raise TaskTreeError(f"outcomes: no outcome for visited node {node_id!r} ({node.subtask})")
         return outcomes[node_id]
 
-    result = execute(root, run_subtask)
+    result = execute_loop(root, run_subtask)  # the same visits as the recursive form, on any size
     return {"status": result.status.value, "visits": [ids[id(n)] for n in result.visits]}
 
 
@@ -156,6 +165,30 @@ def construct_cases() -> list[Case]:
     for i in range(RANDOM_CASES):
         plans = random_trees.plan_list(f"task_tree.construct/random-{i:03d}")
         cases.append(Case(f"random-{i:03d}", f"seeded random plan list {i:03d}", *ALG1, {"plans": plans}))
+    return cases
+
+
+def trunk_cases() -> list[Case]:
+    hand = [
+        ("majority-goes-left", "two planners against one: the pair's choice becomes the first child",
+         [["A()"], ["B()"], ["B()"]]),
+        ("tie-keeps-first-appearance", "equal counts keep the order of first appearance", [["A()"], ["B()"]]),
+        ("fig2-plate", "TTA* Fig. 2: the two agreeing planners form the trunk", examples.PLANS),
+        ("deeper-levels-ordered", "children are ordered at every depth",
+         [["N()", "X()"], ["N()", "Y()"], ["N()", "Y()"], ["M()"]]),
+        ("votes-count-plans-through-a-node", "a node counts every plan through it, not its leaves",
+         [["A()", "P()"], ["B()", "Q()"], ["A()", "R()"], ["B()", "S()"], ["B()"]]),
+        ("prefix-plan-votes", "a plan that ends at an inner node still votes for its path",
+         [["A()", "C()"], ["B()"], ["A()"]]),
+        ("empty-plans-vote-for-nothing", "empty plans change no order", [["A()"], [], [], ["B()"], ["B()"]]),
+        ("empty-plan-list", "no plans, no tree", []),
+        ("three-way-split", "three branches sorted by 3, 2 and 1 votes",
+         [["C()"], ["B()"], ["A()"], ["A()"], ["B()"], ["A()"]]),
+    ]
+    cases = [Case(name, desc, *TRUNK, {"plans": plans}) for name, desc, plans in hand]
+    for i in range(RANDOM_CASES):
+        plans = random_trees.plan_list(f"task_tree.trunk/random-{i:03d}")
+        cases.append(Case(f"random-{i:03d}", f"seeded random plan list {i:03d}", *TRUNK, {"plans": plans}))
     return cases
 
 
@@ -239,6 +272,12 @@ def execute_cases() -> list[Case]:
          {"0": True, "0.0": True, "0.0.0": False, "0.0.1": True, "0.0.1.0": True}),
         ("success-then-subtree-failure", "a node succeeds, its subtree fails, its right sibling runs",
          _t(None, _t("A()", _t("B()")), _t("A2()")), {"0": True, "0.0": False, "1": True}),
+        ("d2-counterexample", "a node's subtree fails: its right sibling runs, as Alg. 3's l.14 means (D2)",
+         _t(None, _t("A()", _t("a1()")), _t("B()", _t("b1()")), _t("C()")),
+         {"0": True, "0.0": False, "1": True, "1.0": False, "2": True}),
+        ("many-failing-siblings", "1,200 failing root children, then one that succeeds (no depth limit)",
+         _t(None, *[_t(f"Acquire(plate, place_{i})") for i in range(1201)]),
+         {**{str(i): False for i in range(1200)}, "1200": True}),
         ("deep-chain", "a 40-deep chain that succeeds", _t(None, _chain(*[f"S({i})" for i in range(40)])),
          {".".join(["0"] * (i + 1)): True for i in range(40)}),
         ("deep-chain-fails-at-bottom", "a 40-deep chain whose leaf fails and backtracks to a root sibling",
@@ -255,6 +294,7 @@ def execute_cases() -> list[Case]:
 
 SUITES = [
     Suite("task_tree.construct", run_construct, construct_cases, (TaskTreeError,)),
+    Suite("task_tree.trunk", run_trunk, trunk_cases, (TaskTreeError,)),
     Suite("task_tree.expand", run_expand, expand_cases, (TaskTreeError,)),
     Suite("task_tree.execute", run_execute, execute_cases, (TaskTreeError,)),
 ]
