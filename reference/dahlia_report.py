@@ -63,7 +63,7 @@ def parse_report(text: str) -> Report:
     if not match:
         raise ReportError("no JSON object in the answer")
     try:
-        data = json.loads(match.group(0))
+        data = json.loads(match.group(0), parse_constant=_refuse_constant)  # strict JSON: no NaN, Infinity
     except (ValueError, RecursionError) as exc:
         raise ReportError(f"not valid JSON: {exc}") from None
     if not isinstance(data, dict) or not isinstance(data.get("success"), bool):
@@ -87,6 +87,10 @@ def parse_report(text: str) -> Report:
             raise ReportError(f"{where}: 'location' must be [x, y, z]")
         residuals.append(Residual(obj, tuple(float(v) for v in loc), action, target))
     return Report(data["success"], tuple(residuals))
+
+
+def _refuse_constant(name: str) -> None:
+    raise ValueError(f"{name} is not JSON")
 
 
 def _point(value: object) -> bool:

@@ -1,4 +1,10 @@
-"""Reading LLM output: plans, alternative plans, script actions, future sequences.
+"""Reading LLM output: plans, alternative plans, script actions, future sequences, script plans.
+
+Every parser follows the grammar of docs/porting.md ("The grammar of LLM text"), over ASCII:
+a text is split into lines at "\n" only, one "\r" at the end of a line is dropped (so "\r\n"
+works), white space is " " and "\t" only, digits are 0-9, and the case rules are explicit
+(``DONE``, ``CONTINUE``, ``Plan:``, ``assert close to ... else:`` in any ASCII case; subtask
+names start with A-Z; everything else is kept as written).
 
 Parsers never raise on model text: every line that does not parse is returned in
 ``rejected`` so callers can count and report it, and the run goes on.
@@ -9,11 +15,26 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 
-# "Navigate(kitchen)", "2. Acquire(plate,fridge)", "- Place(plate, table)"
-_SUBTASK = re.compile(r"^\s*(?:[-*]|\d+[.)])?\s*([A-Z][A-Za-z]*)\s*\(([^()]*)\)\s*\.?\s*$")
-# "[PutIn] <plate> (12) <dishwasher> (7)"; "(1.12)" is accepted as VirtualHome writes it
-_ACTION = re.compile(r"^\s*(?:[-*]|\d+[.)])?\s*(\[[A-Za-z]+\](?:\s*<[^<>]+>\s*\(\d+(?:\.\d+)?\)){0,2})\s*$")
-_DONE = re.compile(r"^\s*done\.?\s*$", re.IGNORECASE)
+_WS = "[ \t]*"
+_MARKER = r"(?:(?:[-*]|[0-9]+[.)])[ \t]*)?"  # "- ", "* ", "1. ", "2) ", or none
+# "Navigate(kitchen)", "2. Acquire(plate,fridge)", "- Place(plate, table)."
+_SUBTASK = re.compile(rf"{_WS}{_MARKER}([A-Z][A-Za-z]*){_WS}\(([^()]*)\){_WS}\.?{_WS}", re.ASCII)
+# one argument of a script line: "<plate> (12)", "<kitchen cabinet>(1.12)"
+_CLASS = r"[A-Za-z0-9_]+(?:[ \t]+[A-Za-z0-9_]+)*"
+_ID = r"[0-9]+(?:\.[0-9]+)?"
+_ARGUMENT = re.compile(rf"{_WS}<({_CLASS})>{_WS}\(({_ID})\)", re.ASCII)
+# "[PutIn] <plate> (12) <dishwasher> (7)": a verb and zero to two arguments
+_ACTION = re.compile(rf"{_WS}{_MARKER}\[([A-Za-z]+)\]((?:{_WS}<{_CLASS}>{_WS}\({_ID}\)){{0,2}}){_WS}", re.ASCII)
+_DONE = re.compile(rf"{_WS}DONE{_WS}\.?{_WS}", re.ASCII | re.IGNORECASE)
+
+
+def lines_of(text: str) -> list[str]:
+    """Lines split at "\n" only; one "\r" at the end of each line is dropped."""
+    return [line[:-1] if line.endswith("\r") else line for line in text.split("\n")]
+
+
+def is_blank(line: str) -> bool:
+    return not line.strip(" \t")
 
 
 @dataclass
@@ -23,18 +44,21 @@ class Parsed:
 
 
 def normalise_subtask(name: str, arguments: str) -> str:
-    """``Acquire( plate ,fridge )`` -> ``Acquire(plate, fridge)``: the canonical text the task tree compares (D5)."""
-    args = [a.strip() for a in arguments.split(",") if a.strip()]
+    """``Acquire( plate ,fridge )`` -> ``Acquire(plate, fridge)``: the canonical text the task tree compares (D5).
+
+    Arguments are split at ",", stripped of " " and "\t", empty ones dropped, and joined with ", ".
+    """
+    args = [a.strip(" \t") for a in arguments.split(",") if a.strip(" \t")]
     return f"{name}({', '.join(args)})"
 
 
 def parse_plan(text: str) -> Parsed:
     """One subtask per line; blank lines are ignored, anything else that is not a subtask is rejected."""
     out = Parsed()
-    for line in text.splitlines():
-        if not line.strip():
+    for line in lines_of(text):
+        if is_blank(line):
             continue
-        match = _SUBTASK.match(line)
+        match = _SUBTASK.fullmatch(line)
         if match:
             out.items.append(normalise_subtask(match.group(1), match.group(2)))
         else:
@@ -43,45 +67,58 @@ def parse_plan(text: str) -> Parsed:
 
 
 def parse_alternatives(text: str) -> Parsed:
-    """Blocks of subtask lines separated by blank lines; each block is one alternative plan."""
+    """Blocks of non-blank lines separated by blank lines; each block is one alternative plan."""
     out = Parsed()
-    for block in re.split(r"\n\s*\n", text.strip()):
-        plan = parse_plan(block)
-        out.rejected += plan.rejected
-        if plan.items:
-            out.items.append(plan.items)
+    block: list[str] = []
+    for line in [*lines_of(text), ""]:  # a blank line after the last one closes the last block
+        if not is_blank(line):
+            block.append(line)
+            continue
+        if block:
+            plan = parse_plan("\n".join(block))
+            out.rejected += plan.rejected
+            if plan.items:
+                out.items.append(plan.items)
+            block = []
     return out
 
 
-def normalise_action(line: str) -> str:
-    """Single spaces between the parts of a script line."""
-    verb, _, rest = line.strip().partition("]")
-    parts = re.findall(r"<[^<>]+>\s*\(\d+(?:\.\d+)?\)", rest)
-    return " ".join([verb + "]"] + [" ".join(p.replace("(", " (").split()) for p in parts])
+def normalise_action(match: re.Match) -> str:
+    """A matched script line with single spaces: ``[Verb] <class> (id) <class> (id)``."""
+    parts = [f"[{match.group(1)}]"]
+    for argument in _ARGUMENT.finditer(match.group(2)):
+        parts.append(f"<{' '.join(argument.group(1).split())}> ({argument.group(2)})")
+    return " ".join(parts)
+
+
+def script_line(line: str) -> str | None:
+    """The normalised script line, or None when ``line`` is not one."""
+    match = _ACTION.fullmatch(line)
+    return normalise_action(match) if match else None
 
 
 def parse_action(text: str) -> tuple[str | None, list[str]]:
     """The first script line in ``text`` (normalised), and the non-blank lines before it that did not parse."""
     rejected = []
-    for line in text.splitlines():
-        if not line.strip():
+    for line in lines_of(text):
+        if is_blank(line):
             continue
-        match = _ACTION.match(line)
-        if match:
-            return normalise_action(match.group(1)), rejected
+        action = script_line(line)
+        if action is not None:
+            return action, rejected
         rejected.append(line)
     return None, rejected
 
 
 def parse_future(text: str) -> tuple[int | None, list[str]]:
-    """|LLM(obs, a, G)| of Eq. 7: the number of script lines; ``DONE`` alone is 0; no usable line is None."""
+    """|LLM(obs, a, G)| of Eq. 7: the number of script lines; with none, a DONE line means 0; else None."""
     count, rejected, done = 0, [], False
-    for line in text.splitlines():
-        if not line.strip():
+    for line in lines_of(text):
+        if is_blank(line):
             continue
-        if _ACTION.match(line):
+        if _ACTION.fullmatch(line):
             count += 1
-        elif _DONE.match(line):
+        elif _DONE.fullmatch(line):
             done = True
         else:
             rejected.append(line)
@@ -92,8 +129,10 @@ def parse_future(text: str) -> tuple[int | None, list[str]]:
 
 # ---- baseline plans (reference/baselines/cot.py, progprompt.py) ------------------------------------------
 
-_CONTINUE = re.compile(r"^\s*continue\.?\s*$", re.IGNORECASE)
-_ASSERT = re.compile(r"^\s*assert\s+close\s+to\s+(<[^<>]+>\s*\(\d+\))\s+else:\s*(.+?)\s*$", re.IGNORECASE)
+_CONTINUE = re.compile(rf"{_WS}CONTINUE{_WS}\.?{_WS}", re.ASCII | re.IGNORECASE)
+_PLAN_START = re.compile(rf"{_WS}plan:{_WS}", re.ASCII | re.IGNORECASE)
+_ASSERT = re.compile(rf"{_WS}assert[ \t]+close[ \t]+to[ \t]+<({_CLASS})>{_WS}\(([0-9]+)\)[ \t]+else:{_WS}(.*?){_WS}",
+                     re.ASCII | re.IGNORECASE)
 
 
 @dataclass(frozen=True)
@@ -107,28 +146,28 @@ class PlanStep:
 
 
 def parse_script_plan(text: str) -> list[PlanStep]:
-    """A CoT plan (the lines after a ``Plan:`` line, if any) or a ProgPrompt program, in order.
+    """A CoT plan (the lines after the last ``Plan:`` line, if any) or a ProgPrompt program, in order.
 
     Unparseable lines are kept as ``bad`` steps: the executor meets them where they stand, as an
     environment meets a line it cannot run.
     """
-    lines = text.splitlines()
-    starts = [i for i, l in enumerate(lines) if l.strip().lower() == "plan:"]
+    lines = lines_of(text)
+    starts = [i for i, line in enumerate(lines) if _PLAN_START.fullmatch(line)]
     if starts:
         lines = lines[starts[-1] + 1:]
     steps = []
     for line in lines:
-        if not line.strip():
+        if is_blank(line):
             continue
-        if line.strip().startswith("#"):
-            steps.append(PlanStep("header", line.strip()))
-        elif _CONTINUE.match(line):
+        stripped = line.strip(" \t")
+        if stripped.startswith("#"):
+            steps.append(PlanStep("header", stripped))
+        elif _CONTINUE.fullmatch(line):
             steps.append(PlanStep("continue", "CONTINUE"))
-        elif (m := _ASSERT.match(line)) and _ACTION.match(m.group(2)):
-            steps.append(PlanStep("assert", " ".join(m.group(1).replace("(", " (").split()),
-                                  normalise_action(_ACTION.match(m.group(2)).group(1))))
-        elif m := _ACTION.match(line):
-            steps.append(PlanStep("action", normalise_action(m.group(1))))
+        elif (m := _ASSERT.fullmatch(line)) and (recovery := script_line(m.group(3))) is not None:
+            steps.append(PlanStep("assert", f"<{' '.join(m.group(1).split())}> ({m.group(2)})", recovery))
+        elif (action := script_line(line)) is not None:
+            steps.append(PlanStep("action", action))
         else:
-            steps.append(PlanStep("bad", line.strip()))
+            steps.append(PlanStep("bad", stripped))
     return steps
