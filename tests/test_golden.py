@@ -73,8 +73,8 @@ def _copy_suite(tmp_path, suite="task_tree.execute"):
     (lambda d: d.update(format=2), "field 'format': expected 1"),
     (lambda d: d.update(suite="task_tree.expand"), "field 'suite'"),
     (lambda d: d.update(case="other"), "field 'case'"),
-    (lambda d: d["input"].pop("outcomes"), "field input: missing field 'outcomes'"),
-    (lambda d: d["input"]["tree"].update(subtask="A()"), "field input: tree.subtask: the root must be null"),
+    (lambda d: d["input"].pop("outcomes"), "expected a result, got the error \"input: missing field 'outcomes'\""),
+    (lambda d: d["input"]["tree"].update(subtask="A()"), "got the error \"input: tree.subtask: the root must be null"),
     (lambda d: d.update(surprise=1), "field 'surprise': not part of the case format"),
 ])
 def test_check_names_the_failing_file_and_field(tmp_path, capsys, mutate, problem):
@@ -130,16 +130,29 @@ def test_run_streams_expected_objects_for_each_input_line():
     assert [json.loads(line) for line in proc.stdout.splitlines()] == [d["expected"] for d in docs]
 
 
-@pytest.mark.parametrize("stdin, message", [
-    ('{"plans": [["A()"]]}\n{oops\n', "stdin line 2: not valid JSON"),
-    ('{"plans": [[1]]}\n', "stdin line 1: input: plans[0][0]: a subtask must be a non-empty string"),
-    ('[1, 2]\n', "stdin line 1: input: expected an object"),
-])
-def test_run_stops_at_a_bad_line_with_one_line_error(stdin, message):
-    proc = lhref("golden", "run", "task_tree.construct", stdin=stdin)
-    assert proc.returncode == 2
-    assert message in proc.stderr and "Traceback" not in proc.stderr
-    assert len(proc.stderr.strip().splitlines()) == 1
+def test_run_answers_every_out_of_domain_line_with_an_error_object_and_goes_on():
+    stdin = ('{"plans": [["A()"]]}\n{oops\n[1, 2]\n{"plans": [[1]]}\n{"plans": NaN}\n' + "[" * 100000 + "\n"
+             '{"plans": []}\n')
+    proc = subprocess.run([sys.executable, "-m", "reference", "golden", "run", "task_tree.construct"],
+                          input=stdin.encode() + b"\xff\xfe\n", capture_output=True, cwd=ROOT)
+    assert proc.returncode == 0 and b"Traceback" not in proc.stderr
+    lines = [json.loads(line) for line in proc.stdout.decode().splitlines()]
+    assert len(lines) == 8
+    assert "tree" in lines[0] and lines[6] == {"tree": {"subtask": None, "children": []}}
+    errors = [lines[i]["error"] for i in (1, 2, 3, 4, 5, 7)]
+    assert errors[0].startswith("stdin line 2: not valid JSON")
+    assert errors[1] == "stdin line 3: input: expected an object, got list"
+    assert "plans[0][0]: a subtask must be a non-empty string" in errors[2]
+    assert "NaN is not JSON" in errors[3]
+    assert errors[4].startswith("stdin line 6: ")
+    assert errors[5].startswith("stdin line 8: not UTF-8")
+
+
+def test_run_answers_huge_numbers_with_an_error():
+    proc = lhref("golden", "run", "costs.norm", stdin='{"x": 1' + "0" * 400 + '}\n{"x": 1e300}\n')
+    assert proc.returncode == 0, proc.stderr
+    first, second = [json.loads(line) for line in proc.stdout.splitlines()]
+    assert "too large" in first["error"] and second == {"value": 1.0}
 
 
 def test_run_unknown_suite():

@@ -7,6 +7,8 @@ from pathlib import Path
 
 import pytest
 
+from reference import golden_tools
+
 ROOT = Path(__file__).resolve().parent.parent
 GOLDEN = ROOT / "fixtures" / "golden"
 SCHEMA = json.loads((GOLDEN / "case.schema.json").read_text(encoding="utf-8"))
@@ -71,4 +73,7 @@ def test_the_worked_javascript_port_passes_the_task_tree_suites(suite):
     proc = subprocess.run(["node", str(ROOT / "docs" / "examples" / "task_tree_port.mjs"), suite], input=stdin,
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0, proc.stderr
-    assert [json.loads(line) for line in proc.stdout.splitlines()] == [d["expected"] for d in docs]
+    outputs = [json.loads(line) for line in proc.stdout.splitlines()]
+    assert len(outputs) == len(docs)
+    for doc, output in zip(docs, outputs):  # error messages are not part of the contract
+        assert golden_tools.value_difference(doc["expected"], output, doc.get("tolerance")) is None, doc["case"]

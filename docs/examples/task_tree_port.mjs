@@ -4,9 +4,16 @@
 import { createInterface } from "node:readline";
 
 const node = (subtask) => ({ subtask, children: [] });
+class DomainError extends Error {}                 // an input outside the suite's domain: {"error": message}
+const check = (ok, message) => { if (!ok) throw new DomainError(message); };
+const checkPlans = (plans) => {
+  check(Array.isArray(plans) && plans.every(Array.isArray), "plans: expected a list of lists");
+  for (const plan of plans) for (const s of plan) check(typeof s === "string" && s.trim() !== "", "a subtask must be a non-empty string");
+};
 const type = (subtask) => subtask.split("(")[0].trim();
 
 function construct(plans) {                       // Alg. 1
+  checkPlans(plans);
   const root = node(null);
   for (const plan of plans) {
     let current = root;
@@ -34,6 +41,8 @@ function trunk(plans) {                           // D9: siblings by plans throu
 }
 
 function withIds(tree, id = "", parent = null, out = []) {   // pre-order, ids on the input tree
+  check(parent !== null || tree.subtask === null, "the root must carry no subtask");
+  check(parent === null || (typeof tree.subtask === "string" && tree.subtask.trim() !== ""), "a subtask must be a non-empty string");
   const copy = { subtask: tree.subtask, children: [], id, parent };
   out.push(copy);
   tree.children.forEach((c, i) => copy.children.push(withIds(c, id === "" ? `${i}` : `${id}.${i}`, copy, out)[0]));
@@ -44,6 +53,7 @@ const plain = (n) => ({ subtask: n.subtask, children: n.children.map(plain) });
 function expand({ tree, failure_prone_types, alternatives }) {     // Alg. 2
   const [root, nodes] = withIds(tree);
   const targets = nodes.filter((n) => n.subtask !== null && failure_prone_types.includes(type(n.subtask)));
+  for (const id of Object.keys(alternatives)) check(targets.some((t) => t.id === id), `alternatives for non-target ${id}`);
   for (const target of targets) {
     const siblings = target.parent.children;
     let at = siblings.indexOf(target);
@@ -70,6 +80,7 @@ function execute({ tree, outcomes }) {            // Alg. 3 in loop form (spec-n
   };
   if (root.children.length === 0) return { status: "SUCCESS", visits };
   for (let n = root.children[0]; n !== null;) {
+    check(n.id in outcomes, `no outcome for visited node ${n.id}`);
     visits.push(n.id);
     if (!outcomes[n.id]) { n = nextBranch(n); continue; }
     if (n.children.length === 0) return { status: "SUCCESS", visits };
@@ -86,5 +97,11 @@ const run = {
 }[process.argv[2]];
 if (!run) { console.error(`unknown suite ${process.argv[2]}`); process.exit(2); }
 for await (const line of createInterface({ input: process.stdin })) {
-  if (line.trim()) console.log(JSON.stringify(run(JSON.parse(line))));
+  if (!line.trim()) continue;
+  try {
+    console.log(JSON.stringify(run(JSON.parse(line))));
+  } catch (e) {
+    if (!(e instanceof DomainError)) throw e;
+    console.log(JSON.stringify({ error: e.message }));
+  }
 }

@@ -1,4 +1,4 @@
-"""`lhref golden check|regen|run|list`: the golden vectors (fixtures/golden/, see its README.md)."""
+"""`lhref golden check|regen|run|gen|compare|list`: the golden vectors (fixtures/golden/, see its README.md)."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import json
 import sys
 from pathlib import Path
 
-from reference import golden
+from reference import golden, golden_tools
 from reference.commands import CommandError
 
 
@@ -31,10 +31,31 @@ def register(sub) -> None:
     regen.set_defaults(handler=_regen)
 
     run = golden_sub.add_parser("run", help="read input objects (JSON Lines) on stdin, print expected objects",
-                                description="For fuzzing a port: each stdin line is one case 'input' object; each "
-                                            "output line is the compact 'expected' object, in order.")
+                                description="For fuzzing a port: each non-blank stdin line is one case 'input' "
+                                            "object; each output line is the compact 'expected' object, in order. "
+                                            "A line outside the suite's domain (not UTF-8, not JSON, a bad field) "
+                                            "is answered with {\"error\": message}.")
     run.add_argument("suite", help="suite name, e.g. task_tree.execute")
     run.set_defaults(handler=_run)
+
+    gen = golden_sub.add_parser("gen", help="print random valid inputs of a suite (JSON Lines)",
+                                description="Random valid 'input' objects, one per line, for fuzzing a port with "
+                                            "`golden run` and `golden compare`. The same --n and --seed print the "
+                                            "same lines.")
+    gen.add_argument("suite", help="suite name, e.g. costs.score")
+    gen.add_argument("--n", type=int, default=100, help="number of inputs (default 100)")
+    gen.add_argument("--seed", type=int, default=0, help="seed of the stream (default 0)")
+    gen.set_defaults(handler=_gen)
+
+    compare = golden_sub.add_parser("compare", help="compare two output streams with the suite's number rule",
+                                    description="Compare EXPECTED and ACTUAL (JSON Lines of outputs, line by line) as "
+                                                "JSON values: numbers by value however they are printed, within the "
+                                                "suite's tolerance; two error objects agree whatever their messages. "
+                                                "Exit status 1 when any line differs.")
+    compare.add_argument("suite", help="suite name, e.g. costs.score")
+    compare.add_argument("expected", type=Path, help="outputs of `lhref golden run SUITE`")
+    compare.add_argument("actual", type=Path, help="outputs of your port")
+    compare.set_defaults(handler=_compare)
 
     listing = golden_sub.add_parser("list", help="list the suites and their case counts")
     listing.set_defaults(handler=_list)
@@ -67,23 +88,69 @@ def _regen(args) -> int:
     return 0
 
 
-def _run(args) -> int:
+def _suite(name: str) -> golden.Suite:
     suites = golden.all_suites()
-    if args.suite not in suites:
-        raise CommandError(f"unknown suite {args.suite!r}; known: {', '.join(suites)}")
-    suite = suites[args.suite]
-    for number, line in enumerate(sys.stdin, start=1):
-        if not line.strip():
+    if name not in suites:
+        raise CommandError(f"unknown suite {name!r}; known: {', '.join(suites)}")
+    return suites[name]
+
+
+def _run(args) -> int:
+    suite = _suite(args.suite)
+    for number, raw in enumerate(sys.stdin.buffer, start=1):
+        if not raw.strip():
             continue
-        try:
-            data = json.loads(line)
-            expected = golden.run_input(suite, data)
-        except json.JSONDecodeError as exc:
-            raise CommandError(f"stdin line {number}: not valid JSON: {exc}") from None
-        except golden.CaseError as exc:
-            raise CommandError(f"stdin line {number}: {exc}") from None
-        print(golden.compact_json(expected), flush=True)
+        print(golden.compact_json(_answer(suite, raw, number)), flush=True)
     return 0
+
+
+def _answer(suite: golden.Suite, raw: bytes, number: int) -> dict:
+    """The expected object for one stdin line, or {"error": ...} naming the line."""
+    try:
+        data = json.loads(raw.decode("utf-8"), parse_constant=_refuse_constant)
+    except UnicodeDecodeError as exc:
+        return {"error": f"stdin line {number}: not UTF-8 ({exc.reason} at byte {exc.start})"}
+    except (ValueError, RecursionError) as exc:
+        return {"error": f"stdin line {number}: not valid JSON: {exc}"}
+    try:
+        output = golden.run_input(suite, data)
+        golden.compact_json(output)  # a result JSON cannot carry (an overflow to infinity) is out of the domain
+    except golden.CaseError as exc:
+        return {"error": f"stdin line {number}: {exc}"}
+    except RecursionError:
+        return {"error": f"stdin line {number}: input: nested too deeply"}
+    except ValueError as exc:
+        if "JSON compliant" not in str(exc):
+            raise
+        return {"error": f"stdin line {number}: input: the result overflows ({exc})"}
+    return output
+
+
+def _refuse_constant(name: str) -> None:
+    raise ValueError(f"{name} is not JSON")
+
+
+def _gen(args) -> int:
+    suite = _suite(args.suite)
+    try:
+        for data in golden_tools.generate(suite, args.n, args.seed):
+            print(golden.compact_json(data), flush=True)
+    except golden.CaseError as exc:
+        raise CommandError(str(exc)) from None
+    return 0
+
+
+def _compare(args) -> int:
+    suite = _suite(args.suite)
+    try:
+        expected, actual = args.expected.read_bytes().split(b"\n"), args.actual.read_bytes().split(b"\n")
+    except OSError as exc:
+        raise CommandError(f"cannot read {exc.filename}: {exc.strerror}") from None
+    result = golden_tools.compare(suite, expected, actual)
+    for line, problem in result.differences:
+        print(f"line {line}: {problem}")
+    print(f"golden compare: {result.agree} agree, {len(result.differences)} differ")
+    return 1 if result.differences else 0
 
 
 def _list(args) -> int:

@@ -46,26 +46,42 @@ def runner(method: str):
     return run_case
 
 
+def record(method: str, split: str, difficulty: str, index: int) -> tuple[dict, dict]:
+    """One episode of ``method`` on a household task with the scripted LLM, as a case input."""
+    from llm_stub.household import ScriptedHouseholdLLM
+    from reference.harness import household
+    from reference.harness.transcripts import RecordingLLM, RecordingWorld
+
+    run, config_type, _ = METHODS[method]
+    task_record = household.task(split, difficulty, index)
+    agent_world, start = household.agent_world(task_record)
+    world, llm = RecordingWorld(agent_world, start), RecordingLLM(ScriptedHouseholdLLM())
+    config, budget = config_type(), Budget()
+    run(task_record["goal_text"], world, start, llm, 0, config, budget)
+    return task_record, {"goal": task_record["goal_text"], "seed": 0, "config": config.as_dict(),
+                         "budget": budget.as_dict(), "llm": llm.calls, "world": world.transcript}
+
+
 def cases(method: str):
     def make() -> list[Case]:
-        from llm_stub.household import ScriptedHouseholdLLM
-        from reference.harness import household
-        from reference.harness.transcripts import RecordingLLM, RecordingWorld
-
-        run, config_type, (ref, quote) = METHODS[method]
+        _, _, (ref, quote) = METHODS[method]
         out = []
         for split, difficulty, index in TASKS:
-            record = household.task(split, difficulty, index)
-            agent_world, start = household.agent_world(record)
-            world, llm = RecordingWorld(agent_world, start), RecordingLLM(ScriptedHouseholdLLM())
-            config, budget = config_type(), Budget()
-            run(record["goal_text"], world, start, llm, 0, config, budget)
-            data = {"goal": record["goal_text"], "seed": 0, "config": config.as_dict(), "budget": budget.as_dict(),
-                    "llm": llm.calls, "world": world.transcript}
-            out.append(Case(f"{split}-{difficulty}-{index:04d}", f"{method} on {record['id']}", ref, quote, data))
+            task_record, data = record(method, split, difficulty, index)
+            out.append(Case(f"{split}-{difficulty}-{index:04d}", f"{method} on {task_record['id']}", ref, quote, data))
         return out
     return make
 
 
+def generator(method: str):
+    """Random valid inputs: a fresh recorded episode on a random task of the recorded pools."""
+    def generate(rng) -> dict:
+        from reference.harness import household
+
+        split, difficulty = rng.choice(sorted({(s, d) for s, d, _ in TASKS}))
+        return record(method, split, difficulty, rng.randrange(len(household.tasks(split, difficulty))))[1]
+    return generate
+
+
 ERRORS = (TranscriptError, LLMError, KeyError, TypeError)
-SUITES = [Suite(f"baselines.{m}", runner(m), cases(m), ERRORS, TOLERANCE) for m in METHODS]
+SUITES = [Suite(f"baselines.{m}", runner(m), cases(m), ERRORS, TOLERANCE, generate=generator(m)) for m in METHODS]

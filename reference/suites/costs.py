@@ -5,7 +5,7 @@ from __future__ import annotations
 from reference import costs
 from reference.embedding import HashGramEmbedder, sim
 from reference.expert import ExpertIndex, ExpertSegment, action_key, history_text
-from reference.golden import Case, Suite
+from reference.golden import Case, Suite, with_domain_errors
 from reference.parsing import parse_future
 from reference.rng import seeded_rng
 
@@ -18,6 +18,8 @@ class CostInputError(ValueError):
 
 
 def _get(data: dict, name: str, kind: type | tuple, where: str = "") -> object:
+    if not isinstance(data, dict):
+        raise CostInputError(f"field {where.rstrip('.') or 'input'!r}: expected an object")
     if name not in data:
         raise CostInputError(f"missing field {where + name!r}")
     value = data[name]
@@ -26,6 +28,33 @@ def _get(data: dict, name: str, kind: type | tuple, where: str = "") -> object:
     if not isinstance(value, kind) or isinstance(value, bool):
         raise CostInputError(f"field {where + name!r}: wrong type {type(value).__name__}")
     return value
+
+
+def _number(data: dict, name: str, low: float, high: float, where: str = "", low_open: bool = False) -> float:
+    """A number in [low, high] (or (low, high] with ``low_open``), as a float; anything else is out of the domain."""
+    value = _get(data, name, float, where)
+    try:
+        value = float(value)
+    except OverflowError:
+        raise CostInputError(f"field {where + name!r}: {value} is too large for a double") from None
+    if not (low < value if low_open else low <= value) or not value <= high:
+        interval = f"{'(' if low_open else '['}{low:g}, {high:g}]"
+        raise CostInputError(f"field {where + name!r}: {value!r} is outside {interval}")
+    return value
+
+
+def _numbers(data: dict, name: str, low: float, high: float) -> list[float]:
+    values = _get(data, name, list)
+    return [_number({f"{name}[{i}]": v}, f"{name}[{i}]", low, high) for i, v in enumerate(values)]
+
+
+def _unit(data: dict, name: str, where: str = "") -> float:
+    """A cost term or alpha: a number in [0, 1]."""
+    return _number(data, name, 0.0, 1.0, where)
+
+
+def _temperature(data: dict, name: str = "temperature", where: str = "") -> float:
+    return _number(data, name, 0.0, float("inf"), where, low_open=True)
 
 
 def _embedder(data: dict):
@@ -53,12 +82,12 @@ def _checked(fn, *args):
 
 
 def run_norm(data):
-    return {"value": _checked(costs.norm, _get(data, "x", float))}
+    return {"value": costs.norm(_number(data, "x", 0.0, float("inf")))}
 
 
 def run_softmax(data):
-    sims = _get(data, "similarities", list)
-    return {"weights": _checked(costs.softmax_weights, sims, _get(data, "temperature", float))}
+    sims = _numbers(data, "similarities", 0.0, 1.0)
+    return {"weights": costs.softmax_weights(sims, _temperature(data))}
 
 
 def run_c_path(data):
@@ -67,7 +96,7 @@ def run_c_path(data):
     goal_vec, history_vec = e.embed([_get(data, "goal", str), history_text(_strings(data, "history"))])
     goal_sims = [sim(goal_vec, e.embed([_get(r, "goal", str, "relevant[].")])[0]) for r in relevant]
     expert_vecs = [e.embed([history_text(_strings(r, "history"))])[0] for r in relevant]
-    weights = _checked(costs.softmax_weights, goal_sims, _get(data, "temperature", float)) if relevant else []
+    weights = costs.softmax_weights(goal_sims, _temperature(data))
     return {"goal_similarities": goal_sims, "weights": weights,
             "history_similarities": [sim(history_vec, v) for v in expert_vecs],
             "value": costs.c_path([sim(history_vec, v) for v in expert_vecs], weights)}
@@ -80,7 +109,7 @@ def run_c_state(data):
 
 
 def run_g(data):
-    return {"value": costs.g(_get(data, "c_path", float), _get(data, "c_state", float), _get(data, "alpha", float))}
+    return {"value": costs.g(_unit(data, "c_path"), _unit(data, "c_state"), _unit(data, "alpha"))}
 
 
 def run_c_action(data):
@@ -90,16 +119,20 @@ def run_c_action(data):
 
 def run_c_key(data):
     action = action_key(_get(data, "action", str))
-    d_prog = [[action_key(a) for a in _strings({"t": t}, "t")] for t in _get(data, "d_prog", list)]
-    return {"value": _checked(costs.c_key, action, d_prog)}
+    d_prog = [[action_key(a) for a in _strings({f"d_prog[{i}]": t}, f"d_prog[{i}]")]
+              for i, t in enumerate(_get(data, "d_prog", list))]
+    for i, trajectory in enumerate(d_prog):
+        if action not in trajectory:
+            raise CostInputError(f"field 'd_prog[{i}]': D_prog holds only trajectories that contain the action")
+    return {"value": costs.c_key(action, d_prog)}
 
 
 def run_h(data):
-    return {"value": costs.h(_get(data, "c_action", float), _get(data, "c_key", float), _get(data, "alpha", float))}
+    return {"value": costs.h(_unit(data, "c_action"), _unit(data, "c_key"), _unit(data, "alpha"))}
 
 
 def run_f(data):
-    return {"value": costs.f(_get(data, "g", float), _get(data, "h", float))}
+    return {"value": costs.f(_unit(data, "g"), _unit(data, "h"))}
 
 
 def run_score(data):
@@ -109,12 +142,17 @@ def run_score(data):
         where = f"expert[{i}]."
         segments.append(_checked(ExpertSegment, _get(seg, "goal", str, where), _get(seg, "subtask", str, where),
                                  tuple(_strings(seg, "actions")), tuple(_strings(seg, "observations"))))
-    index = ExpertIndex(segments, _embedder(data), int(_get(config, "top_k", int, "config.")),
-                        _get(config, "temperature", float, "config."), _get(config, "alpha", float, "config."))
+    top_k = _get(config, "top_k", int, "config.")
+    if top_k < 1:
+        raise CostInputError(f"field 'config.top_k': must be >= 1, got {top_k}")
+    index = ExpertIndex(segments, _embedder(data), top_k, _temperature(config, "temperature", "config."),
+                        _unit(config, "alpha", "config."))
     subtask, action = _get(data, "subtask", str), _get(data, "action", str)
     history = _strings(data, "history")
     rel = index.relevant(subtask, _get(data, "start_observation", str))
     lengths = _get(data, "future_lengths", list)
+    if not all(isinstance(n, int) and not isinstance(n, bool) and 0 <= n <= 10**6 for n in lengths):
+        raise CostInputError("field 'future_lengths': expected whole numbers in [0, 1000000]")
     score = index.score(rel, subtask, history, _get(data, "observation", str), action, lengths)
     return {"relevant": list(rel.indices), "weights": list(rel.weights),
             "state_set_size": len(index.state_set(rel, len(history), action)),
@@ -287,16 +325,125 @@ def hashgram_cases():
                  {"texts": t}) for name, desc, t in texts]
 
 
-SUITES = [
-    Suite("costs.c_action", run_c_action, c_action_cases, (CostInputError, TypeError), TOLERANCE),
-    Suite("costs.c_key", run_c_key, c_key_cases, (CostInputError, TypeError), TOLERANCE),
-    Suite("costs.c_path", run_c_path, c_path_cases, (CostInputError, TypeError), TOLERANCE),
-    Suite("costs.c_state", run_c_state, c_state_cases, (CostInputError, TypeError), TOLERANCE),
-    Suite("costs.f", run_f, f_cases, (CostInputError, TypeError), TOLERANCE),
-    Suite("costs.g", run_g, g_cases, (CostInputError, TypeError), TOLERANCE),
-    Suite("costs.h", run_h, h_cases, (CostInputError, TypeError), TOLERANCE),
-    Suite("costs.norm", run_norm, norm_cases, (CostInputError, TypeError), TOLERANCE),
-    Suite("costs.score", run_score, score_cases, (CostInputError, TypeError), TOLERANCE),
-    Suite("costs.softmax_weights", run_softmax, softmax_cases, (CostInputError, TypeError), TOLERANCE),
-    Suite("embedding.hashgram-v1", run_hashgram, hashgram_cases, (CostInputError, TypeError), TOLERANCE),
-]
+# --------------------------------------------------------------------------- inputs outside the domain
+
+OUT_OF_DOMAIN = {
+    "costs.norm": [("negative-length", "a negative mean length", {"x": -1})],
+    "costs.softmax_weights": [
+        ("zero-temperature", "T must be positive", {"similarities": [0.5], "temperature": 0}),
+        ("similarity-above-one", "similarities lie in [0, 1]", {"similarities": [1.5, 0.2], "temperature": 0.1}),
+    ],
+    "costs.c_path": [("zero-temperature", "T must be positive", {
+        "embedding": "hashgram-v1", "temperature": 0, "goal": "Navigate(kitchen)", "history": NAVIGATE,
+        "relevant": [{"goal": "Navigate(kitchen)", "history": NAVIGATE}]})],
+    "costs.c_state": [("state-set-not-texts", "the state set holds observation texts",
+                       {"embedding": "hashgram-v1", "observation": "kitchen", "state_set": [1]})],
+    "costs.g": [("alpha-above-one", "alpha lies in [0, 1]", {"c_path": 0.2, "c_state": 0.6, "alpha": 1.5})],
+    "costs.c_action": [("futures-not-a-list", "futures are a list of texts", {"futures": "DONE"})],
+    "costs.c_key": [("action-missing", "every D_prog trajectory contains the action",
+                     {"action": "[Grab] <cup> (1)", "d_prog": [ACQUIRE]})],
+    "costs.h": [("cost-below-zero", "cost terms lie in [0, 1]", {"c_action": 0.1, "c_key": -0.1, "alpha": 0.5})],
+    "costs.f": [("h-above-one", "h lies in [0, 1]", {"g": 0.3, "h": 1.2})],
+    "costs.score": [("top-k-zero", "D_rel needs K >= 1", {
+        "embedding": "hashgram-v1", "config": {"top_k": 0, "temperature": 0.1, "alpha": 0.5}, "expert": [],
+        "subtask": "Navigate(kitchen)", "start_observation": "kitchen", "history": [], "observation": "kitchen",
+        "action": "[Walk] <kitchen> (1)", "future_lengths": []})],
+    "embedding.hashgram-v1": [("texts-not-strings", "only texts are embedded", {"texts": ["a", 2]})],
+}
+
+
+# --------------------------------------------------------------------------- random valid inputs (lhref golden gen)
+
+SUBTASKS = ["Acquire(plate, cabinet)", "Acquire(cup, fridge)", "Place(plate, dishwasher)", "Navigate(kitchen)",
+            "SwitchOn(stove)", "Open(fridge)"]
+TRAJECTORIES = [ACQUIRE, PLACE, NAVIGATE, ["[Walk] <stove> (20)", "[SwitchOn] <stove> (20)"],
+                ["[Walk] <fridge> (4)", "[Open] <fridge> (4)", "[Grab] <cup> (9)"]]
+WORDS = ["kitchen", "fridge", "plate", "cup", "open", "closed", "Küche", "the", "table", "(12)", "<plate>", ";", ""]
+
+
+def _text(rng) -> str:
+    return " ".join(rng.choice(WORDS) for _ in range(rng.randint(0, 8)))
+
+
+def _observation(rng) -> str:
+    return f"{rng.choice(['kitchen', 'bedroom', 'living_room'])}: " + ", ".join(
+        rng.sample(["cabinet", "fridge (open)", "fridge (closed)", "plate", "cup", "stove", "table"], rng.randint(0, 4)))
+
+
+def _similarity(rng) -> float:
+    return rng.choice([0.0, 1.0, 0.5, rng.random(), rng.random()])
+
+
+def _temperature_value(rng) -> float:
+    return rng.choice([0.1, 0.05, 1.0, 10.0, rng.uniform(0.01, 5.0)])
+
+
+def _history(rng) -> list[str]:
+    trajectory = rng.choice(TRAJECTORIES)
+    return trajectory[: rng.randint(0, len(trajectory))]
+
+
+def _future(rng) -> str:
+    lines = []
+    for _ in range(rng.randint(0, 5)):
+        roll = rng.random()
+        lines.append(rng.choice(rng.choice(TRAJECTORIES)) if roll < 0.6 else
+                     rng.choice(["DONE", "done.", "no idea", "", "  ", "- DONE"]))
+    return rng.choice(["\n", "\r\n"]).join(lines)
+
+
+GENERATORS = {
+    "costs.norm": lambda rng: {"x": rng.choice([rng.randint(0, 30), rng.uniform(0, 40), 0, 8])},
+    "costs.softmax_weights": lambda rng: {"similarities": [_similarity(rng) for _ in range(rng.randint(0, 6))],
+                                          "temperature": _temperature_value(rng)},
+    "costs.c_path": lambda rng: {"embedding": "hashgram-v1", "goal": rng.choice(SUBTASKS), "history": _history(rng),
+                                 "temperature": _temperature_value(rng),
+                                 "relevant": [{"goal": rng.choice(SUBTASKS), "history": rng.choice(TRAJECTORIES)}
+                                              for _ in range(rng.randint(0, 4))]},
+    "costs.c_state": lambda rng: {"embedding": "hashgram-v1", "observation": _observation(rng),
+                                  "state_set": [_observation(rng) for _ in range(rng.randint(0, 4))]},
+    "costs.g": lambda rng: {"c_path": rng.random(), "c_state": rng.random(), "alpha": rng.choice([0.5, 0, 1, rng.random()])},
+    "costs.c_action": lambda rng: {"futures": [_future(rng) for _ in range(rng.randint(0, 4))]},
+    "costs.h": lambda rng: {"c_action": rng.random(), "c_key": rng.random(), "alpha": rng.choice([0.5, 0, 1, rng.random()])},
+    "costs.f": lambda rng: {"g": rng.random(), "h": rng.random()},
+    "embedding.hashgram-v1": lambda rng: {"texts": [_text(rng) for _ in range(rng.randint(1, 3))]},
+}
+
+
+def _c_key_input(rng) -> dict:
+    action = rng.choice(rng.choice(TRAJECTORIES))
+    d_prog = []
+    for _ in range(rng.randint(0, 4)):
+        trajectory = list(rng.choice(TRAJECTORIES))
+        if action not in trajectory:
+            trajectory.insert(rng.randint(0, len(trajectory)), action)
+        d_prog.append(trajectory)
+    return {"action": action.replace("(", f"({rng.randint(1, 99)}") if rng.random() < 0.3 else action,
+            "d_prog": d_prog}
+
+
+def _score_input(rng) -> dict:
+    pick = rng.choice(TRAJECTORIES)
+    depth = rng.randint(0, len(pick) - 1)
+    return {"embedding": "hashgram-v1",
+            "config": {"top_k": rng.choice([1, 3, 8]), "temperature": _temperature_value(rng),
+                       "alpha": rng.choice([0.5, rng.random()])},
+            "expert": _expert_set(rng, rng.randint(0, 7)), "subtask": rng.choice(SUBTASKS),
+            "start_observation": _observation(rng), "history": pick[:depth], "observation": _observation(rng),
+            "action": rng.choice(pick[depth:] + ["[Walk] <bathroom> (80)"]),
+            "future_lengths": [rng.randint(0, 6) for _ in range(rng.randint(0, 3))]}
+
+
+GENERATORS["costs.c_key"] = _c_key_input
+GENERATORS["costs.score"] = _score_input
+
+ERRORS = (CostInputError, TypeError)
+RUNS = [("costs.c_action", run_c_action, c_action_cases), ("costs.c_key", run_c_key, c_key_cases),
+        ("costs.c_path", run_c_path, c_path_cases), ("costs.c_state", run_c_state, c_state_cases),
+        ("costs.f", run_f, f_cases), ("costs.g", run_g, g_cases), ("costs.h", run_h, h_cases),
+        ("costs.norm", run_norm, norm_cases), ("costs.score", run_score, score_cases),
+        ("costs.softmax_weights", run_softmax, softmax_cases),
+        ("embedding.hashgram-v1", run_hashgram, hashgram_cases)]
+SUITES = [Suite(name, run, with_domain_errors(cases, OUT_OF_DOMAIN[name]), ERRORS, TOLERANCE,
+                generate=GENERATORS[name])
+          for name, run, cases in RUNS]

@@ -291,9 +291,48 @@ def episode_cases() -> list[Case]:
     return cases
 
 
+# --------------------------------------------------------------------------- random valid inputs (lhref golden gen)
+
+_WORDS = ["stack", "the", "red", "block", "on", "blue", "bowl", "zone", "put", "all", "Küche", "(0.5, 0.2)", "\n"]
+
+
+def _words(rng, most: int) -> str:
+    return " ".join(rng.choice(_WORDS) for _ in range(rng.randint(1, most)))
+
+
+def generate_prompt(rng) -> dict:
+    """A recorded prompt input with its free texts replaced by random ones (any text is a valid field)."""
+    data = dict(rng.choice(prompt_cases()).input)
+    for name in ("instruction", "dsc", "ctxt", "usage"):
+        if name in data:
+            data[name] = _words(rng, 12)
+    if "feedback" in data:
+        data["feedback"] = [_words(rng, 20) for _ in range(rng.randint(0, 3))]
+    return data
+
+
+def generate_verdict(rng) -> dict:
+    """A plan made of random lines of the recorded plans, run against a fresh scene and recorded."""
+    lines = [line for _, _, code in VERDICT_PLANS for line in code.splitlines() if line.strip()]
+    code = "\n".join(rng.choice(lines) for _ in range(rng.randint(1, 6))) + "\n"
+    env, world, interface = _scene("A", 2)
+    recorder = RecordingAPI(dict(interface.callables))
+    run_plan(code, recorder.callables(), set(interface.action_names), Budgets(), interface.error_types)
+    return {"code": code, "api": sorted(interface.callables), "action_names": sorted(interface.action_names),
+            "transcript": recorder.transcript, "budgets": {"steps": Budgets().steps, "actions": Budgets().actions}}
+
+
+def generate_episode(rng) -> dict:
+    """A fresh recorded episode: a task and seed of the recorded runs, any variant, the scripted LLM."""
+    from llm_stub.tabletop import ScriptedTabletopLLM
+
+    task = rng.choice(sorted({task for task, _, _ in EPISODE_RUNS}))
+    return _record(task, rng.randint(0, 4), dahlia.VARIANTS[rng.choice(sorted(dahlia.VARIANTS))], ScriptedTabletopLLM())
+
+
 ERRORS = (DahliaInputError, KeyError, TypeError, ValueError)
 SUITES = [
-    Suite("dahlia.prompt", run_prompt, prompt_cases, ERRORS),
-    Suite("sandbox.verdict", run_verdict, verdict_cases, ERRORS),
-    Suite("dahlia.episode", run_episode, episode_cases, ERRORS),
+    Suite("dahlia.prompt", run_prompt, prompt_cases, ERRORS, generate=generate_prompt),
+    Suite("sandbox.verdict", run_verdict, verdict_cases, ERRORS, generate=generate_verdict),
+    Suite("dahlia.episode", run_episode, episode_cases, ERRORS, generate=generate_episode),
 ]

@@ -9,7 +9,7 @@ ASCII, case, three arguments, DONE variants.
 from __future__ import annotations
 
 from reference.dahlia_report import ReportError, parse_report
-from reference.golden import Case, Suite
+from reference.golden import Case, Suite, with_domain_errors
 from reference.parsing import parse_action, parse_alternatives, parse_future, parse_plan, parse_script_plan
 
 PLAN = ("TTA* Sec. III-A", "These planners generate high-level task sequences using a standard format, such as "
@@ -204,12 +204,26 @@ def report_cases() -> list[Case]:
     ])
 
 
+# Fragments that random texts are built from: every rule's near misses sit beside its matches.
+FRAGMENTS = ["Navigate(kitchen)", "1. Acquire( plate ,fridge )", "- Place(plate, table).", "2) Open(fridge)",
+             "navigate(kitchen)", "Acquire(plate (12), fridge)", "[Walk] <kitchen> (11)", "- [PutIn] <plate>(12) <sink> (4)",
+             "[Grab] <plate> (1.12)", "[PutIn] <a> (1) <b> (2) <c> (3)", "[Walk] <tv-stand> (3)", "[Walk] <kitchen>",
+             "DONE", "done.", "Done", "DONE!", "- DONE", "CONTINUE", "continue.", "Plan:", "plan: ", "# put cup in sink",
+             "assert close to <cup> (8) else: [Walk] <cup> (8)", "Assert close to <cup>(8) else: walk",
+             "I think the robot should", "", " ", "\t", "\u00a0Open(fridge)", "Navigate(kitchen)\rOpen(fridge)",
+             "A(x)\u2028B(y)", "\uff11. Place(plate, table)", '{"success": true, "residuals": []}',
+             '```json\n{"success": false, "residuals": [{"object": "cup", "location": [1, 2, 3], "action": "moved", '
+             '"target": [0.5, 0.25, 0]}]}\n```', '{"success": NaN}', "{", "}"]
+
+
+def _random_text(rng) -> str:
+    lines = [rng.choice(FRAGMENTS) for _ in range(rng.randint(0, 7))]
+    return rng.choice(["\n", "\n", "\r\n", "\n\n"]).join(lines) + rng.choice(["", "\n", "\r\n"])
+
+
 ERRORS = (ParseInputError,)
-SUITES = [
-    Suite("parse.action", run_action, action_cases, ERRORS),
-    Suite("parse.alternatives", run_alternatives, alternatives_cases, ERRORS),
-    Suite("parse.future", run_future, future_cases, ERRORS),
-    Suite("parse.plan", run_plan, plan_cases, ERRORS),
-    Suite("parse.report", run_report, report_cases, ERRORS),
-    Suite("parse.script_plan", run_script_plan, script_plan_cases, ERRORS),
-]
+RUNS = [("parse.action", run_action, action_cases), ("parse.alternatives", run_alternatives, alternatives_cases),
+        ("parse.future", run_future, future_cases), ("parse.plan", run_plan, plan_cases),
+        ("parse.report", run_report, report_cases), ("parse.script_plan", run_script_plan, script_plan_cases)]
+SUITES = [Suite(name, run, with_domain_errors(cases, [("text-not-a-string", "the text must be a string", {"text": 5})]), ERRORS, generate=lambda rng: {"text": _random_text(rng)})
+          for name, run, cases in RUNS]

@@ -7,7 +7,7 @@ seeded random ones.
 
 from __future__ import annotations
 
-from reference.golden import Case, Suite
+from reference.golden import Case, Suite, with_domain_errors
 from reference.suites import _random_trees as random_trees
 from reference.task_tree import (
     TaskTreeError,
@@ -292,9 +292,35 @@ def execute_cases() -> list[Case]:
     return cases
 
 
-SUITES = [
-    Suite("task_tree.construct", run_construct, construct_cases, (TaskTreeError,)),
-    Suite("task_tree.trunk", run_trunk, trunk_cases, (TaskTreeError,)),
-    Suite("task_tree.expand", run_expand, expand_cases, (TaskTreeError,)),
-    Suite("task_tree.execute", run_execute, execute_cases, (TaskTreeError,)),
-]
+# --------------------------------------------------------------------------- domain errors, random inputs
+
+OUT_OF_DOMAIN = {
+    "task_tree.construct": [("subtask-not-a-string", "a subtask must be a string", {"plans": [["A()", 1]]}),
+                            ("blank-subtask", "a subtask must not be blank", {"plans": [["A()", " \t"]]})],
+    "task_tree.trunk": [("plans-not-a-list", "plans are a list of lists", {"plans": "A()"})],
+    "task_tree.expand": [("alternatives-for-a-non-target", "alternatives only for targets",
+                          {"tree": _t(None, _t("Navigate(kitchen)")), "failure_prone_types": ["Acquire"],
+                           "alternatives": {"0": [["Navigate(bedroom)"]]}})],
+    "task_tree.execute": [("missing-outcome", "every visited node needs an outcome",
+                           {"tree": _t(None, _t("A()", _t("B()"))), "outcomes": {"0": True}}),
+                          ("root-with-subtask", "the root carries no subtask",
+                           {"tree": _t("A()"), "outcomes": {}})],
+}
+
+
+def _gen_name(rng) -> str:
+    return f"gen-{rng.getrandbits(64):016x}"  # the streams of _random_trees are seeded by a name
+
+
+GENERATORS = {
+    "task_tree.construct": lambda rng: {"plans": random_trees.plan_list(_gen_name(rng))},
+    "task_tree.trunk": lambda rng: {"plans": random_trees.plan_list(_gen_name(rng))},
+    "task_tree.expand": lambda rng: dict(zip(("tree", "failure_prone_types", "alternatives"),
+                                             random_trees.expansion_input(_gen_name(rng)))),
+    "task_tree.execute": lambda rng: dict(zip(("tree", "outcomes"), random_trees.execution_input(_gen_name(rng)))),
+}
+RUNS = [("task_tree.construct", run_construct, construct_cases), ("task_tree.trunk", run_trunk, trunk_cases),
+        ("task_tree.expand", run_expand, expand_cases), ("task_tree.execute", run_execute, execute_cases)]
+SUITES = [Suite(name, run, with_domain_errors(cases, OUT_OF_DOMAIN[name]), (TaskTreeError,),
+                generate=GENERATORS[name])
+          for name, run, cases in RUNS]

@@ -11,7 +11,7 @@ from __future__ import annotations
 from reference.astar import SearchConfig, astar_search
 from reference.embedding import HashGramEmbedder
 from reference.expert import ExpertIndex, ExpertSegment
-from reference.golden import Case, Suite
+from reference.golden import Case, Suite, with_domain_errors
 from reference.harness.transcripts import TranscriptError, TranscriptWorld, transcript_llm
 from reference.llm import LLMError
 from reference.tta import TTAConfig, run_tta
@@ -40,7 +40,7 @@ def _index(data: dict) -> ExpertIndex:
 def _search_config(config: dict) -> SearchConfig:
     try:
         return SearchConfig(**config["search"])
-    except (KeyError, TypeError) as exc:
+    except (KeyError, TypeError, ValueError) as exc:
         raise TranscriptError(f"config.search: malformed ({exc})") from None
 
 
@@ -140,8 +140,43 @@ def episode_cases() -> list[Case]:
     return cases
 
 
+# --------------------------------------------------------------------------- domain errors, random inputs
+
+def recorded_with_domain_errors(cases):
+    """The suite's cases, then copies of its first recorded input made invalid in one field each."""
+    def make() -> list[Case]:
+        recorded = cases()
+        base = recorded[0].input
+        search = {**base["config"]["search"], "candidates": 0}
+        return with_domain_errors(lambda: recorded, [
+            ("zero-candidates", "the search needs k >= 1", {**base, "config": {**base["config"], "search": search}}),
+            ("unrecorded-request", "a request the transcript does not hold", {**base, "llm": []}),
+        ])()
+    return make
+
+
+POOLS = tuple((split, difficulty) for split, difficulty, _ in sorted(set(ASTAR_TASKS + EPISODE_TASKS)))
+
+
+def _random_task(rng) -> tuple[str, str, int]:
+    from reference.harness import household
+
+    split, difficulty = rng.choice(sorted(set(POOLS)))
+    return split, difficulty, rng.randrange(len(household.tasks(split, difficulty)))
+
+
+def generate_search(rng) -> dict:
+    return _record(*_random_task(rng), whole_episode=False)[1]
+
+
+def generate_episode(rng) -> dict:
+    return _record(*_random_task(rng), whole_episode=True)[1]
+
+
 ERRORS = (TranscriptError, LLMError, KeyError, TypeError)
 SUITES = [
-    Suite("astar.search", run_astar, astar_cases, ERRORS, TOLERANCE),
-    Suite("tta.episode", run_episode, episode_cases, ERRORS, TOLERANCE),
+    Suite("astar.search", run_astar, recorded_with_domain_errors(astar_cases), ERRORS, TOLERANCE,
+          generate=generate_search),
+    Suite("tta.episode", run_episode, recorded_with_domain_errors(episode_cases), ERRORS, TOLERANCE,
+          generate=generate_episode),
 ]
