@@ -124,7 +124,13 @@ def _record(split: str, difficulty: str, index: int, whole_episode: bool):
 
 
 def astar_cases() -> list[Case]:
-    cases = []
+    from reference import costs, expert
+    from reference.harness.transcripts import RecordingLLM, RecordingWorld
+    from reference.suites._search_edges import edge_inputs
+
+    costs_config = {"top_k": expert.TOP_K, "temperature": costs.TEMPERATURE, "alpha": costs.ALPHA}
+    cases = [Case(name, description, *SEARCH, data)
+             for name, description, data in edge_inputs(costs_config, RecordingWorld, RecordingLLM)]
     for split, difficulty, index in ASTAR_TASKS:
         record, data = _record(split, difficulty, index, whole_episode=False)
         name = f"{split}-{difficulty}-{index:04d}"
@@ -143,10 +149,10 @@ def episode_cases() -> list[Case]:
 # --------------------------------------------------------------------------- domain errors, random inputs
 
 def recorded_with_domain_errors(cases):
-    """The suite's cases, then copies of its first recorded input made invalid in one field each."""
+    """The suite's cases, then copies of its last recorded input made invalid in one field each."""
     def make() -> list[Case]:
         recorded = cases()
-        base = recorded[0].input
+        base = recorded[-1].input
         search = {**base["config"]["search"], "candidates": 0}
         return with_domain_errors(lambda: recorded, [
             ("zero-candidates", "the search needs k >= 1", {**base, "config": {**base["config"], "search": search}}),
