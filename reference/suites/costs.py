@@ -296,8 +296,38 @@ def _expert_set(rng, size):
     return out
 
 
+def _segment(subtask, actions):
+    return {"goal": "Put the plate in the dishwasher.", "subtask": subtask, "actions": actions,
+            "observations": [f"kitchen: step {t}" for t in range(len(actions) + 1)]}
+
+
+def _edge_input(expert, history, action, top_k=8):
+    return {"embedding": "hashgram-v1", "config": {"top_k": top_k, "temperature": 0.1, "alpha": 0.5},
+            "expert": expert, "subtask": "Acquire(plate, cabinet)", "start_observation": "kitchen: step 0",
+            "history": history, "observation": "kitchen: step 1", "action": action, "future_lengths": [2]}
+
+
+def score_edge_cases():
+    """The state set S (C5): t < |actions|, either condition, a t meeting both counts once, no de-duplication."""
+    two = _segment("Acquire(plate, cabinet)", ACQUIRE[:2])
+    triple = _segment("Acquire(plate, cabinet)", [ACQUIRE[0]] * 3)
+    return [
+        ("state-set-never-the-last-observation", "|H_parent| = |actions|: the observation after the last action is not in S",
+         _edge_input([two], ACQUIRE[:2], "[Grab] <plate> (62)")),
+        ("state-set-both-conditions-count-once", "a step with the same length and the same action is in S once",
+         _edge_input([two], ACQUIRE[:1], ACQUIRE[1])),
+        ("state-set-keeps-duplicates", "equal steps and equal segments are all in S",
+         _edge_input([triple, triple], [], ACQUIRE[0])),
+        ("state-set-same-action-any-step", "the same action at any step adds its observation",
+         _edge_input([two], [], ACQUIRE[1])),
+        ("state-set-empty-d-rel", "no expert segment: S is empty and C_state is 1", _edge_input([], [], ACQUIRE[0])),
+        ("d-prog-miscellaneous-class", "no similar segment contains the action: the miscellaneous class is used",
+         _edge_input([_segment("Acquire(cup, fridge)", ["[Open] <dishwasher> (7)", ACQUIRE[0]])], [], ACQUIRE[0])),
+    ]
+
+
 def score_cases():
-    cases = []
+    cases = [Case(name, desc, *EQ[1], data) for name, desc, data in score_edge_cases()]
     for i in range(8):
         rng = seeded_rng(f"costs.score/random-{i:03d}")
         expert = _expert_set(rng, rng.randint(0, 7))
