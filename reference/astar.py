@@ -214,8 +214,8 @@ def astar_search(world: SubtaskWorld, llm: LLM, index: ExpertIndex, goal: str, s
         for child in children:
             heapq.heappush(open_list, (child.score.f, next(insertion), child))
 
-    expansions = 1
     push_children(SearchNode(None, None, 0, state=state))
+    expansions = 1
     while open_list:
         f_value, _, node = heapq.heappop(open_list)
         ok, new_state, reason = world.attempt(node.parent.state, node.action)  # on the parent's snapshot
