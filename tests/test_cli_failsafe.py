@@ -102,12 +102,14 @@ def test_malformed_task_files_under_fixtures_are_one_line(tmp_path):
                          "--fixtures", fixtures), "base-hard.jsonl")
 
 
-def test_non_utf8_and_deep_golden_inputs_are_one_line():
-    one_error_line(lhref("golden", "run", "costs.norm", stdin=b'{"x": 1.0}\n\xff\n'), "stdin line 2", "not UTF-8")
-    one_error_line(lhref("golden", "run", "costs.norm", stdin=b"[" * 100_000 + b"]" * 100_000 + b"\n"),
-                   "stdin line 1", "nested deeper")
-    one_error_line(lhref("golden", "run", "costs.norm", stdin=b'{"x": ' + b"7" * 5000 + b"}\n"),
-                   "stdin line 1", "digits")
+def test_non_utf8_deep_and_huge_golden_inputs_are_answered_with_error_objects():
+    stdin = b'{"x": 1.0}\n\xff\n' + b"[" * 100_000 + b"]" * 100_000 + b'\n{"x": ' + b"7" * 5000 + b"}\n"
+    proc = lhref("golden", "run", "costs.norm", stdin=stdin)
+    assert proc.returncode == 0 and "Traceback" not in proc.stderr, proc.stderr
+    answers = [json.loads(line) for line in proc.stdout.splitlines()]
+    assert len(answers) == 4 and "value" in answers[0]
+    assert answers[1]["error"].startswith("stdin line 2: not UTF-8")
+    assert answers[2]["error"].startswith("stdin line 3: ") and answers[3]["error"].startswith("stdin line 4: ")
 
 
 def test_broken_golden_case_files_are_failures_of_the_check_not_crashes(tmp_path):
