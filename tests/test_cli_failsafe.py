@@ -105,7 +105,7 @@ def test_malformed_task_files_under_fixtures_are_one_line(tmp_path):
 def test_non_utf8_deep_and_huge_golden_inputs_are_answered_with_error_objects():
     stdin = b'{"x": 1.0}\n\xff\n' + b"[" * 100_000 + b"]" * 100_000 + b'\n{"x": ' + b"7" * 5000 + b"}\n"
     proc = lhref("golden", "run", "costs.norm", stdin=stdin)
-    assert proc.returncode == 0 and "Traceback" not in proc.stderr, proc.stderr
+    assert proc.returncode == 0 and b"Traceback" not in proc.stderr, proc.stderr
     answers = [json.loads(line) for line in proc.stdout.splitlines()]
     assert len(answers) == 4 and "value" in answers[0]
     assert answers[1]["error"].startswith("stdin line 2: not UTF-8")
