@@ -1,4 +1,4 @@
-"""`lhref household exec|stats|show|fixtures` and `lhref bench world` (docs/household.md, "CLI").
+"""`lhref household exec|stats|show|fixtures` (docs/household.md, "CLI"); `lhref bench world` is in bench_world.py.
 
 The outer ring around worlds/household: it reads files, turns the world's typed errors into
 `CommandError` (one line on stderr, exit status 2) and prints JSON.
@@ -56,17 +56,6 @@ def register(subparsers) -> None:
     regen.add_argument("--check", action="store_true", help="exit 1 if any stored file differs from a regeneration")
     regen.add_argument("--fixtures", default=None, help="fixtures directory (default: the repository's)")
     regen.set_defaults(handler=cmd_fixtures)
-
-
-def register_bench(bench_subparsers) -> None:
-    bench = bench_subparsers.add_parser(
-        "world", help="replay the virtualhome-eval programs through our world and evolving_graph",
-        description="Time our world against VirtualHome's evolving_graph on the virtualhome-eval program set "
-                    "(needs the interop extra: virtualhome-eval and networkx).")
-    bench.add_argument("--json", action="store_true", help="print {programs, ours_seconds, evolving_graph_seconds}")
-    bench.add_argument("--limit", type=int, default=None, help="only the first N programs")
-    bench.add_argument("--repeat", type=int, default=1, help="time each side N times and keep the best")
-    bench.set_defaults(handler=cmd_bench_world)
 
 
 # --- exec -------------------------------------------------------------------------------------
@@ -212,33 +201,3 @@ def cmd_fixtures(args) -> int:
     for path in write_all(root):
         print(path)
     return 0
-
-
-# --- bench world ------------------------------------------------------------------------------
-
-def cmd_bench_world(args) -> int:
-    try:
-        from worlds.household import interop
-        programs = interop.load_programs(args.limit)
-    except ImportError as exc:
-        raise CommandError("bench world needs the interop extra: pip install --no-deps virtualhome-eval==0.1.1 networkx") from exc
-    if not programs:
-        raise CommandError("no programs found in virtualhome-eval")
-    best = None
-    for _ in range(max(1, args.repeat)):
-        result = interop.time_both(programs)
-        if best is None:
-            best = result
-        else:
-            best["ours_seconds"] = min(best["ours_seconds"], result["ours_seconds"])
-            best["evolving_graph_seconds"] = min(best["evolving_graph_seconds"], result["evolving_graph_seconds"])
-    if args.json:
-        print(json.dumps({"programs": best["programs"], "ours_seconds": best["ours_seconds"],
-                          "evolving_graph_seconds": best["evolving_graph_seconds"]}))
-    else:
-        ratio = best["evolving_graph_seconds"] / best["ours_seconds"] if best["ours_seconds"] else float("inf")
-        print(f"programs: {best['programs']}")
-        print(f"ours: {best['ours_seconds']:.3f} s   evolving_graph: {best['evolving_graph_seconds']:.3f} s   "
-              f"ratio: {ratio:.1f}x   same verdicts: {best['same_verdicts']}/{best['programs']}")
-    return 0
-

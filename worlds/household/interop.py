@@ -9,10 +9,8 @@ as the package's evaluation does (`eval_utils.reformat_actions`).
 
 from __future__ import annotations
 
-import gc
 import json
 import os
-import time
 from dataclasses import dataclass
 
 from .errors import ScriptError
@@ -142,42 +140,3 @@ def compare(programs: list[Program]) -> list[dict]:
         rows.append({"program": program.name, "ours": list(ours), "evolving_graph": list(theirs),
                      "agree": ours == theirs, "same_final_graph": same})
     return rows
-
-
-def time_both(programs: list[Program]) -> dict:
-    """Time replaying every program in both executors, the same way: from the parsed graph to the
-    verdict (each builds its own state; evolving_graph without per-step graph recording)."""
-    scripts, EnvironmentGraph, ScriptExecutor, equivalence = _vh_modules()
-    vh_scripts = [_vh_script(scripts, p.lines) for p in programs]
-    # Both sides run with the cyclic garbage collector paused after a full collection, so neither
-    # pays for scanning the other's garbage (the parsed programs alone are ~3 million objects).
-    gc.collect()
-    gc.disable()
-    try:
-        return _time_both(programs, vh_scripts, scripts, EnvironmentGraph, ScriptExecutor, equivalence)
-    finally:
-        gc.enable()
-
-
-def _time_both(programs, vh_scripts, scripts, EnvironmentGraph, ScriptExecutor, equivalence) -> dict:
-    start = time.perf_counter()
-    theirs = []
-    for program, script in zip(programs, vh_scripts):
-        executor = ScriptExecutor(EnvironmentGraph(program.graph), equivalence)
-        try:
-            ok, _, _ = executor.execute(script, w_graph_list=False)
-        except Exception:  # noqa: BLE001
-            ok = False
-        theirs.append(bool(ok))
-    vh_seconds = time.perf_counter() - start
-    gc.collect()
-    our_lines = [[parse_line(text, i + 1) for i, text in enumerate(p.lines)] for p in programs]
-    start = time.perf_counter()
-    ours = []
-    for program, lines in zip(programs, our_lines):
-        steps, _ = run_lines(State.from_dict(program.graph), lines)
-        ours.append(all(step.ok for step in steps))
-    our_seconds = time.perf_counter() - start
-    return {"programs": len(programs), "ours_seconds": our_seconds, "evolving_graph_seconds": vh_seconds,
-            "same_verdicts": sum(a == b for a, b in zip(ours, theirs))}
-
