@@ -45,10 +45,13 @@ DISPATCH = {
 
 def apply(state: State, line: ScriptLine):
     """Execute one parsed line: the successor State, or a Failure (and `state` is unchanged)."""
-    for name, node_id in line.args:
-        if node_id not in state.graph.nodes:
+    ids = line.ids
+    node_ids = state.graph.node_ids
+    for node_id in ids:
+        if node_id not in node_ids:
+            name = line.args[ids.index(node_id)][0]
             return Failure("unknown-object", f"no node <{name}> ({node_id}) in the scene")
-    return DISPATCH[line.action](state, *line.ids)
+    return DISPATCH[line.action](state, *ids)
 
 
 def attempt(state: State, action) -> tuple[bool, State, Failure | None]:

@@ -7,8 +7,8 @@ A VirtualHome environment graph is `{"nodes": [...], "edges": [...]}` (VirtualHo
 
 from __future__ import annotations
 
-from itertools import compress, repeat
-from operator import contains, itemgetter
+from itertools import chain, compress, repeat
+from operator import contains, eq, itemgetter, methodcaller
 
 from .errors import GraphError
 from .vocabulary import PROPERTIES, RELATIONS, ROOM_CATEGORY, STATES
@@ -17,6 +17,10 @@ EMPTY: tuple = ()
 RELATION_SPELLING = {r: r for r in RELATIONS} | {r.lower(): r for r in RELATIONS}
 _KNOWN_STATES = frozenset(STATES)
 _KNOWN_PROPERTIES = frozenset(PROPERTIES)
+_KNOWN_RELATIONS = frozenset(RELATIONS)
+_ONLY_INT = {int}
+_ONLY_LIST = {list}
+_ONLY_STR = {str}
 
 
 class Node:
@@ -54,22 +58,83 @@ def _names(value, field: str, known: frozenset, what: str) -> tuple:
 
 
 def _node_id(value, field: str) -> int:
-    if type(value) is not int:  # bool is an int subclass: reject it explicitly
+    if type(value) is not int:  # bool is an int subclass and 1.0 == 1: only an exact int is an id
         raise GraphError(field, f"must be an integer node id, got {value!r}")
     return value
 
 
-_EDGE_FIELDS = itemgetter("from_id", "relation_type", "to_id")
-_NODE_FIELDS = itemgetter("id", "class_name", "properties", "states")
+_NODE_COLUMNS = (itemgetter("id"), itemgetter("class_name"), itemgetter("properties"), itemgetter("states"),
+                 methodcaller("get", "category"))
+_CATEGORY_TYPES = {str, type(None)}
+
+
+class NodeTable(dict):
+    """id -> `Node` for every node of a graph. A program touches a few dozen of a VirtualHome
+    graph's ~300 nodes, so a `Node` is made on first access; membership, iteration and length
+    are over every id from the start, as for a plain dict of all nodes."""
+
+    __slots__ = ("_raw", "_normalised")
+
+    def __init__(self, raw_by_id: dict, normalised: dict | None):
+        super().__init__()
+        self._raw = raw_by_id          # id -> the validated input dict
+        self._normalised = normalised  # id -> (properties, states) upper-cased, when the input needed it
+
+    def __missing__(self, node_id) -> Node:
+        raw = self._raw[node_id]  # KeyError for an id that is not in the graph
+        properties = self._normalised[node_id][0] if self._normalised else raw["properties"]
+        node = self[node_id] = Node(node_id, raw["class_name"], raw.get("category"), frozenset(properties), raw)
+        return node
+
+    def __contains__(self, node_id) -> bool:
+        return node_id in self._raw
+
+    def __iter__(self):
+        return iter(self._raw)
+
+    def __len__(self) -> int:
+        return len(self._raw)
+
+    def keys(self):
+        return self._raw.keys()
+
+    def values(self):
+        return [self[i] for i in self._raw]
+
+    def items(self):
+        return [(i, self[i]) for i in self._raw]
+
+    def get(self, node_id, default=None):
+        return self[node_id] if node_id in self._raw else default
+
+
+class InitialStates(dict):
+    """id -> the node's loaded states as a tuple (a repeated state once, as VirtualHome's set),
+    made on first access like `NodeTable`."""
+
+    __slots__ = ("_raw", "_normalised")
+
+    def __init__(self, raw_by_id: dict, normalised: dict | None):
+        super().__init__()
+        self._raw = raw_by_id
+        self._normalised = normalised
+
+    def __missing__(self, node_id) -> tuple:
+        states = self._normalised[node_id][1] if self._normalised else self._raw[node_id]["states"]
+        found = self[node_id] = tuple(dict.fromkeys(states)) if len(states) > 1 else tuple(states)
+        return found
 
 
 class Graph:
     """An immutable, validated, indexed VirtualHome scene graph (the base every state shares).
 
-    Loading is one pass over the edges into a forward index per relation; reverse lookups are
-    derived on demand and cached (the base never changes). Most of a VirtualHome graph's ~5,700
-    edges are CLOSE edges, and only the few nodes an action touches are ever looked up backwards
-    by CLOSE, so those are answered per node instead of by a full reverse index.
+    Loading validates every field of every node and edge (an id is an exact `int`, names are
+    known, edges do not dangle) and builds one forward index `(from_id, relation) -> [to_id, ...]`.
+    Both are done in bulk on the valid path: nodes column by column at C level, edges in one loop
+    that touches the index only where a run of edges with the same `(from_id, relation)` starts.
+    Anything unusual (a bad field, names in another case) falls back to a slow path that names the
+    first bad field or normalises the names. Reverse lookups are answered per (node, relation) on
+    demand and cached: the per-relation target sets built while validating answer "none" at once.
     """
 
     def __init__(self, document: dict):
@@ -79,89 +144,145 @@ class Graph:
             if not isinstance(document.get(key), list):
                 raise GraphError(key, "missing or not a list")
         self.document = document
-        self.nodes: dict[int, Node] = {}
-        self.initial_states: dict[int, tuple] = {}
-        self.by_class: dict[str, list[int]] = {}
-        self._add_nodes(document["nodes"])
-        self.rooms = tuple(n.id for n in self.nodes.values() if n.is_room)
-        self.body_parts = tuple(n.id for n in self.nodes.values() if "BODY_PART" in n.properties)
-        self.out: dict[str, dict[int, list]] = {r: {} for r in RELATIONS}
-        self._reverse: dict[str, dict[int, list]] = {}
-        self._reverse_one: dict[tuple, tuple] = {}
-        self._index_edges(document["edges"])
+        self._load_nodes(document["nodes"])
+        self.out: dict[tuple, list] = {}
+        self._targets_of: dict[str, set] = {}   # relation -> every to_id of that relation
+        self._runs: dict[str, tuple] = {}
+        self._sources: dict[tuple, tuple] = {}   # (node, relation) -> base sources, filled on demand
+        self._load_edges(document["edges"])
 
-    def _add_nodes(self, raws: list) -> None:
-        # Hot loop of loading (VirtualHome graphs carry ~300 nodes): validate by set inclusion,
-        # fall back to `_diagnose_node` for a precise error or for names in other cases.
-        nodes, initial_states, by_class = self.nodes, self.initial_states, self.by_class
-        known_properties, known_states = _KNOWN_PROPERTIES, _KNOWN_STATES
-        for i, raw in enumerate(raws):
-            try:
-                node_id, class_name, properties, states = _NODE_FIELDS(raw)
-                valid = (type(node_id) is int and node_id not in nodes and type(class_name) is str and class_name
-                         and type(properties) is list and type(states) is list
-                         and known_properties.issuperset(properties) and known_states.issuperset(states))
-            except (KeyError, TypeError):
-                valid = False
-            if not valid:
-                node_id, class_name, properties, states = self._diagnose_node(i, raw)
-            nodes[node_id] = Node(node_id, class_name, raw.get("category"), frozenset(properties), raw)
-            initial_states[node_id] = tuple(dict.fromkeys(states)) if len(states) > 1 else tuple(states)
-            found = by_class.get(class_name)
-            if found is None:
-                by_class[class_name] = [node_id]
-            else:
-                found.append(node_id)
-
-    def _diagnose_node(self, i: int, raw):
-        """The slow path of node validation: names the bad field, or normalises name case."""
-        field = f"nodes[{i}]"
-        if not isinstance(raw, dict):
-            raise GraphError(field, "must be an object")
-        for key in ("id", "class_name", "properties", "states"):
-            if key not in raw:
-                raise GraphError(f"{field}.{key}", "missing")
-        node_id = _node_id(raw["id"], f"{field}.id")
-        if node_id in self.nodes:
-            raise GraphError(f"{field}.id", f"duplicate node id {node_id}")
-        if not isinstance(raw["class_name"], str) or not raw["class_name"]:
-            raise GraphError(f"{field}.class_name", "must be a non-empty string")
-        properties = frozenset(_names(raw["properties"], f"{field}.properties", _KNOWN_PROPERTIES, "property"))
-        states = _names(raw["states"], f"{field}.states", _KNOWN_STATES, "state")
-        return node_id, raw["class_name"], properties, states
-
-    def _index_edges(self, edges: list) -> None:
-        # The hot loop of loading: C-level field extraction, one dict append per edge.
-        by_spelling = {r: self.out[r] for r in RELATIONS} | {r.lower(): self.out[r] for r in RELATIONS}
+    # --- nodes --------------------------------------------------------------------------------
+    def _load_nodes(self, raws: list) -> None:
         try:
-            for f, r, t in map(_EDGE_FIELDS, edges):
-                index = by_spelling[r]
-                targets = index.get(f)
-                if targets is None:
-                    index[f] = [t]
-                else:
-                    targets.append(t)
-        except (KeyError, TypeError):
+            ids, classes, properties, states, categories = (list(map(column, raws)) for column in _NODE_COLUMNS)
+            valid = (set(map(type, ids)) <= _ONLY_INT and len(set(ids)) == len(ids)
+                     and set(map(type, classes)) <= _ONLY_STR and all(classes)
+                     and set(map(type, properties)) <= _ONLY_LIST and set(map(type, states)) <= _ONLY_LIST
+                     and _KNOWN_PROPERTIES.issuperset(chain.from_iterable(properties))
+                     and _KNOWN_STATES.issuperset(chain.from_iterable(states))
+                     and set(map(type, categories)) <= _CATEGORY_TYPES)
+            normalised = None
+        except (KeyError, TypeError, AttributeError):
+            valid = False
+        if not valid:
+            ids, classes, normalised = self._diagnose_nodes(raws)
+            properties = [names[0] for names in normalised.values()]
+        # Every Walk reads the body parts: one C-level pass here is cheaper than any later.
+        self.body_parts = tuple(compress(ids, map(contains, properties, repeat("BODY_PART"))))
+        self._ids, self._classes = ids, classes
+        raw_by_id = dict(zip(ids, raws))
+        self.node_ids = raw_by_id.keys()
+        self.nodes: dict[int, Node] = NodeTable(raw_by_id, normalised)
+        self.initial_states: dict[int, tuple] = InitialStates(raw_by_id, normalised)
+        self._by_class: dict[str, tuple] = {}
+        self._rooms = None
+
+    def _diagnose_nodes(self, raws: list) -> tuple:
+        """The slow path of node validation: the first bad field raises; otherwise the ids, the
+        class names and {id: (properties, states)} with the names upper-cased."""
+        ids, classes, normalised = [], [], {}
+        for i, raw in enumerate(raws):
+            field = f"nodes[{i}]"
+            if not isinstance(raw, dict):
+                raise GraphError(field, "must be an object")
+            for key in ("id", "class_name", "properties", "states"):
+                if key not in raw:
+                    raise GraphError(f"{field}.{key}", "missing")
+            node_id = _node_id(raw["id"], f"{field}.id")
+            if node_id in normalised:
+                raise GraphError(f"{field}.id", f"duplicate node id {node_id}")
+            if not isinstance(raw["class_name"], str) or not raw["class_name"]:
+                raise GraphError(f"{field}.class_name", "must be a non-empty string")
+            category = raw.get("category")
+            if category is not None and not isinstance(category, str):
+                raise GraphError(f"{field}.category", f"must be a string or null, got {category!r}")
+            normalised[node_id] = (_names(raw["properties"], f"{field}.properties", _KNOWN_PROPERTIES, "property"),
+                                   _names(raw["states"], f"{field}.states", _KNOWN_STATES, "state"))
+            ids.append(node_id)
+            classes.append(raw["class_name"])
+        return ids, classes, normalised
+
+    @property
+    def rooms(self) -> tuple:
+        """Ids of the nodes of category Rooms, in document order."""
+        if self._rooms is None:
+            categories = map(methodcaller("get", "category"), self.nodes._raw.values())
+            self._rooms = tuple(compress(self._ids, map(eq, categories, repeat(ROOM_CATEGORY))))
+        return self._rooms
+
+    def ids_of_class(self, class_name: str) -> tuple:
+        """Node ids of this class, in document order (cached)."""
+        found = self._by_class.get(class_name)
+        if found is None:
+            found = self._by_class[class_name] = tuple(compress(self._ids, map(eq, self._classes, repeat(class_name))))
+        return found
+
+    # --- edges --------------------------------------------------------------------------------
+    def _load_edges(self, edges: list) -> None:
+        if not self._index_edges(edges):
             for i, edge in enumerate(edges):
                 self._check_edge(i, edge)
             self._index_edges_any_case(edges)
-        node_ids = self.nodes.keys()
-        for index in self.out.values():
-            try:
-                valid = not index or (node_ids >= index.keys() and node_ids >= set().union(*index.values())
-                                      and set(map(type, index)) == {int})
-            except TypeError:  # an unhashable id
-                valid = False
-            if not valid:
-                for i, edge in enumerate(edges):
-                    self._check_edge(i, edge)
+
+    def _index_edges(self, edges: list) -> bool:
+        """The hot loop of loading: per edge, read the three fields and compare with the previous
+        edge; the index is touched only where a run of one (from_id, relation) starts, and the
+        from_id's type and membership and the relation are checked there. In a run the from_id
+        is still checked to be an exact int (1.0 and True equal 1). The to_ids are checked in bulk
+        afterwards: exact ints (per value, so none hides behind an equal int), and members of the
+        graph, per relation: these sets are kept to answer reverse lookups. False on anything the
+        slow path must look at (it then names the field)."""
+        out, nodes, known = self.out, self.node_ids, _KNOWN_RELATIONS
+        runs = self._runs  # relation -> ([from_id, ...], [its target list, ...])
+        last_from = last_relation = append = None
+        exact_int = int
+        try:
+            for edge in edges:
+                f = edge["from_id"]
+                r = edge["relation_type"]
+                if f == last_from and r == last_relation and type(f) is exact_int:
+                    append(edge["to_id"])
+                    continue
+                if type(f) is not exact_int or f not in nodes or r not in known:
+                    return False
+                key = (f, r)
+                targets = out.get(key)
+                if targets is None:
+                    targets = out[key] = []
+                    found = runs.get(r)
+                    if found is None:
+                        runs[r] = ([f], [targets])
+                    else:
+                        found[0].append(f)
+                        found[1].append(targets)
+                append = targets.append
+                last_from, last_relation = f, r
+                append(edge["to_id"])
+        except (KeyError, TypeError):  # not a dict, a missing key, an unhashable name
+            return False
+        if not set(map(type, chain.from_iterable(out.values()))) <= _ONLY_INT:
+            return False
+        for relation, (_, lists) in runs.items():
+            targets = self._targets_of[relation] = set().union(*lists)
+            if not nodes >= targets:
+                return False
+        return True
 
     def _index_edges_any_case(self, edges: list) -> None:
         """The slow path for relation names in other cases (VirtualHome reads `relation_type.upper()`)."""
-        for index in self.out.values():
-            index.clear()
+        self.out.clear()
+        self._targets_of.clear()
+        self._runs.clear()
         for edge in edges:
-            self.out[edge["relation_type"].upper()].setdefault(edge["from_id"], []).append(edge["to_id"])
+            f, relation, t = edge["from_id"], edge["relation_type"].upper(), edge["to_id"]
+            key = (f, relation)
+            if key not in self.out:
+                self.out[key] = []
+                froms, lists = self._runs.setdefault(relation, ([], []))
+                froms.append(f)
+                lists.append(self.out[key])
+            self.out[key].append(t)
+            self._targets_of.setdefault(relation, set()).add(t)
 
     def _check_edge(self, i: int, edge) -> None:
         field = f"edges[{i}]"
@@ -175,28 +296,25 @@ class Graph:
             raise GraphError(f"{field}.relation_type", f"unknown relation {relation!r}")
         for key in ("from_id", "to_id"):
             node_id = _node_id(edge[key], f"{field}.{key}")
-            if node_id not in self.nodes:
+            if node_id not in self.node_ids:
                 raise GraphError(f"{field}.{key}", f"dangling edge: no node with id {node_id}")
 
+    # --- queries ------------------------------------------------------------------------------
     def base_targets(self, node_id: int, relation: str):
-        return self.out[relation].get(node_id, EMPTY)
+        return self.out.get((node_id, relation), EMPTY)
 
-    def base_sources(self, node_id: int, relation: str):
-        """Base nodes with an edge (f, relation, node_id). CLOSE is answered per node by a scan
-        (cached); the other relations get a full reverse index on first use."""
-        if relation == "CLOSE":
-            key = (node_id, relation)
-            found = self._reverse_one.get(key)
-            if found is None:
-                index = self.out["CLOSE"]
-                found = tuple(compress(index, map(contains, index.values(), repeat(node_id))))
-                self._reverse_one[key] = found
-            return found
-        reverse = self._reverse.get(relation)
-        if reverse is None:
-            reverse = {}
-            for f, ts in self.out[relation].items():
-                for t in ts:
-                    reverse.setdefault(t, []).append(f)
-            self._reverse[relation] = reverse
-        return reverse.get(node_id, EMPTY)
+    def base_sources(self, node_id: int, relation: str) -> tuple:
+        """Base nodes with an edge (f, relation, node_id), in order of their first edge of that
+        relation: a node that is no target of the relation answers at once; otherwise one C-level
+        scan of the relation's target lists, cached."""
+        key = (node_id, relation)
+        found = self._sources.get(key)
+        if found is None:
+            targets = self._targets_of.get(relation)
+            if targets is None or node_id not in targets:
+                found = EMPTY
+            else:
+                froms, lists = self._runs[relation]
+                found = tuple(compress(froms, map(contains, lists, repeat(node_id))))
+            self._sources[key] = found
+        return found

@@ -41,11 +41,11 @@ class State:
         """Load a VirtualHome scene-graph document; the character is `char_id` or the node of class `character`."""
         graph = Graph(document)
         if char_id is None:
-            candidates = sorted(graph.by_class.get("character", ()))
+            candidates = sorted(graph.ids_of_class("character"))
             if not candidates:
                 raise GraphError("nodes", "no node of class 'character' (pass char_id)")
             char_id = candidates[0]
-        elif char_id not in graph.nodes:
+        elif char_id not in graph.node_ids:
             raise GraphError("char_id", f"no node with id {char_id}")
         return cls(graph, char_id)
 
@@ -54,7 +54,7 @@ class State:
         return self.graph.nodes[node_id]
 
     def has_node(self, node_id) -> bool:
-        return node_id in self.graph.nodes
+        return node_id in self.graph.node_ids
 
     def targets(self, node_id: int, relation: str) -> tuple:
         """Nodes `t` with an edge (node_id, relation, t), in edge order."""
@@ -62,7 +62,7 @@ class State:
         found = self._out.get(key)
         if found is not None:
             return found
-        return tuple(self.graph.out[relation].get(node_id, EMPTY))
+        return tuple(self.graph.out.get(key, EMPTY))
 
     def sources(self, node_id: int, relation: str) -> tuple:
         """Nodes `f` with an edge (f, relation, node_id)."""
@@ -92,7 +92,7 @@ class State:
         return self._grabbed.get(node_id)
 
     def nodes_of_class(self, class_name: str) -> tuple:
-        return tuple(self.graph.by_class.get(class_name, EMPTY))
+        return self.graph.ids_of_class(class_name)
 
     def held(self) -> tuple:
         """Objects in the character's hands: right hand first."""
@@ -192,7 +192,7 @@ class State:
 
     def edge_set(self) -> frozenset:
         """All current edges as (from, relation, to) triples (for tests and comparisons)."""
-        keys = {(f, r) for r, index in self.graph.out.items() for f in index} | set(self._out)
+        keys = set(self.graph.out) | set(self._out)
         return frozenset((f, r, t) for (f, r) in keys for t in self.targets(f, r))
 
 
@@ -243,6 +243,10 @@ class Edit:
         if t not in current:
             return
         self._out[key] = tuple(x for x in current if x != t)
+        self._note_deleted(f, r, t)
+
+    def _note_deleted(self, f, r, t) -> None:
+        """The reverse bookkeeping of deleting edge (f, r, t)."""
         rkey = (t, r)
         added = self._in_add.get(rkey)
         if added and f in added:
@@ -254,8 +258,12 @@ class Edit:
         """Delete every edge from `node_id` with these relations (and into it when `reverse`)."""
         view = self.view()
         for r in relations:
-            for t in view.targets(node_id, r):
-                self._delete(node_id, r, t)
+            key = (node_id, r)
+            current = self._current(key)
+            if current:
+                self._out[key] = EMPTY  # all at once, not one tuple per deleted edge
+                for t in current:
+                    self._note_deleted(node_id, r, t)
             if reverse:
                 for f in view.sources(node_id, r):
                     self._delete(f, r, node_id)

@@ -9,7 +9,7 @@ the last dot), which we accept too. Action names are case-insensitive (`[WALK]`,
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from .errors import ScriptError
 from .vocabulary import ACTION_ARITY, ACTION_BY_UPPER
@@ -25,13 +25,13 @@ class ScriptLine:
 
     action: str
     args: tuple  # ((class_name, node_id), ...)
+    ids: tuple = field(init=False, repr=False, compare=False)  # the node ids alone (a search reads them per try)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "ids", tuple(node for _, node in self.args))
 
     def __str__(self) -> str:
         return f"[{self.action}]" + "".join(f" <{name}> ({node})" for name, node in self.args)
-
-    @property
-    def ids(self) -> tuple:
-        return tuple(node for _, node in self.args)
 
 
 def parse_line(text: str, line: int = 1) -> ScriptLine:
