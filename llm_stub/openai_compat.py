@@ -1,16 +1,23 @@
 """An OpenAI-compatible chat-completions client on the standard library (vLLM, llama.cpp server, Ollama, hosted APIs).
 
 ``OpenAICompatLLM("http://127.0.0.1:8000/v1", "Qwen3-8B")`` implements the `LLM`
-protocol: it sends ``model``, ``messages``, ``n``, ``temperature`` and ``seed``;
-a server that ignores ``n`` (returns one choice) is asked again once per missing
-sample, with seeds ``seed + 1``, ``seed + 2``, ... The API key comes from an
-environment variable and is sent only as the Authorization header: never
-printed, logged or recorded. Images in a message (PNG data URLs) are sent as
-``image_url`` parts so that a vision model can be the reporter.
+protocol: it sends ``model``, ``messages``, ``n``, ``temperature``, ``seed``, and
+the ``max_tokens`` and ``stop`` of the request's purpose (`LIMITS`: a plan, an
+action line, a future, a code plan, a report each get their own cap, so that a
+model that never stops cannot fill its context). A server that returns fewer
+choices than ``n`` (llama.cpp's returns one) is asked again for the missing ones,
+one call each, with seeds ``seed + k`` where ``k`` is the number of choices
+already in hand, so the emulated samples are as reproducible as the server's
+seeding. The API key comes from an environment variable and is sent only as the
+Authorization header: never printed, logged or recorded. Images in a message
+(PNG data URLs) are sent as ``image_url`` parts so that a vision model can be
+the reporter.
 
-Failures are `LLMError`s with one-line messages. HTTP 429 (honouring
-Retry-After) and 5xx answers, timeouts and refused connections are retried a
-bounded number of times with exponential backoff; anything else fails at once.
+Failures are `LLMError`s with one-line messages naming the purpose, the server
+and the cause. HTTP 429 (honouring Retry-After) and 5xx answers, timeouts and
+refused connections are retried a bounded number of times with exponential
+backoff; anything else fails at once. The client is thread-safe, so several
+requests can be in flight at once (`stats` counts them under a lock).
 """
 
 from __future__ import annotations
@@ -19,6 +26,7 @@ import base64
 import json
 import os
 import socket
+import threading
 import time
 import urllib.error
 import urllib.request
@@ -31,6 +39,26 @@ DEFAULT_RETRIES = 2
 DEFAULT_BACKOFF = 0.5
 MAX_RETRY_AFTER = 30.0
 
+# purpose -> (max_tokens, stop sequences). A cap is a few times what a valid answer needs: a plan of
+# up to ten subtask lines, one script line for an action, a short continuation for a future, one
+# Python literal for the DAHLIA parsers, a function or a code plan of a few dozen lines.
+LIMITS: dict[str, tuple[int, tuple[str, ...]]] = {
+    "plan": (200, ()),
+    "alternatives": (300, ()),
+    "propose_actions": (40, ("\n\n",)),
+    "future": (160, ()),
+    "cot_plan": (400, ()),
+    "program": (400, ()),
+    "program_replan": (400, ()),
+    "code_plan": (512, ()),
+    "report": (256, ()),
+    "parse_obj_name": (64, ("\n\n",)),
+    "parse_position": (64, ("\n\n",)),
+    "parse_completion": (128, ()),
+    "parse_function": (400, ()),
+}
+DEFAULT_LIMIT = (256, ())  # a purpose not in the table
+
 
 def png_data_url(png: bytes) -> str:
     """A PNG as a data URL for an image part of a message."""
@@ -40,35 +68,60 @@ def png_data_url(png: bytes) -> str:
 class OpenAICompatLLM:
     def __init__(self, base_url: str, model: str, api_key_env: str = "OPENAI_API_KEY",
                  timeout: float = DEFAULT_TIMEOUT, retries: int = DEFAULT_RETRIES, backoff: float = DEFAULT_BACKOFF,
-                 sleep: Callable[[float], None] = time.sleep) -> None:
+                 sleep: Callable[[float], None] = time.sleep,
+                 limits: dict[str, tuple[int, tuple[str, ...]]] | None = None) -> None:
         if not base_url.startswith(("http://", "https://")):
             raise LLMError(f"openai: the base URL must start with http:// or https://, got {base_url!r}")
+        if not timeout > 0:
+            raise LLMError(f"openai: the request timeout must be positive, got {timeout!r}")
         self.url = base_url.rstrip("/") + "/chat/completions"
         self.model, self.timeout, self.retries, self.backoff, self.sleep = model, timeout, retries, backoff, sleep
+        self.limits = {**LIMITS, **(limits or {})}
         self._api_key = os.environ.get(api_key_env, "")
+        self._lock = threading.Lock()
+        self.stats = CallStats()
 
     def complete(self, request: LLMRequest) -> LLMResponse:
+        start = time.monotonic()
         texts = self._choices(request, request.n, request.seed)
-        if len(texts) == 1 and request.n > 1:  # the server ignored n: ask once per missing sample
-            for i in range(1, request.n):
-                texts += self._choices(request, 1, request.seed + i)
+        while len(texts) < request.n:  # the server returned fewer choices: ask for each missing one
+            more = self._choices(request, 1, request.seed + len(texts))
+            if not more:
+                raise LLMError(f"openai: {request.purpose} request to {self.url}: the server returned no choice")
+            texts += more
         if len(texts) != request.n:
-            raise LLMError(f"openai: asked {self.url} for {request.n} choices, got {len(texts)}")
+            raise LLMError(f"openai: {request.purpose} request to {self.url}: asked for {request.n} choices, "
+                           f"got {len(texts)}")
+        with self._lock:
+            self.stats.latencies.append(time.monotonic() - start)
         return LLMResponse(tuple(texts))
 
     def _choices(self, request: LLMRequest, n: int, seed: int) -> list[str]:
+        max_tokens, stop = self.limits.get(request.purpose, DEFAULT_LIMIT)
         body = {"model": self.model, "messages": [_message(m) for m in request.messages], "n": n,
-                "temperature": request.temperature, "seed": seed}
-        data = self._post(json.dumps(body).encode("utf-8"))
+                "temperature": request.temperature, "seed": seed, "max_tokens": max_tokens}
+        if stop:
+            body["stop"] = list(stop)
+        try:
+            data = self._post(json.dumps(body).encode("utf-8"))
+        except LLMError as exc:
+            raise LLMError(f"openai: {request.purpose} request: {str(exc).removeprefix('openai: ')}") from None
         choices = data.get("choices") if isinstance(data, dict) else None
         if not isinstance(choices, list):
             raise LLMError(f"openai: the response from {self.url} has no 'choices' list")
-        texts = []
+        texts, truncated = [], 0
         for i, choice in enumerate(choices):
             content = choice.get("message", {}).get("content") if isinstance(choice, dict) else None
             if not isinstance(content, str):
                 raise LLMError(f"openai: choice {i} from {self.url} has no message content")
             texts.append(content)
+            truncated += choice.get("finish_reason") == "length"
+        usage = data.get("usage") if isinstance(data.get("usage"), dict) else {}
+        with self._lock:
+            self.stats.http_requests += 1
+            self.stats.truncated += truncated
+            self.stats.prompt_tokens += _count(usage.get("prompt_tokens"))
+            self.stats.completion_tokens += _count(usage.get("completion_tokens"))
         return texts
 
     def _post(self, payload: bytes) -> object:
@@ -96,14 +149,15 @@ class OpenAICompatLLM:
                 if isinstance(reason, ConnectionRefusedError) or "refused" in str(reason).lower():
                     problem = "connection refused"
                 elif isinstance(reason, (socket.timeout, TimeoutError)):
-                    problem = f"no answer within {self.timeout:g} s"
+                    problem = f"no answer within {self.timeout:g} s (see --llm-timeout)"
                 else:
                     problem = str(reason)
                 if attempt >= self.retries:
                     raise LLMError(f"openai: cannot reach {self.url}: {problem}") from None
             except (TimeoutError, socket.timeout):
                 if attempt >= self.retries:
-                    raise LLMError(f"openai: no answer from {self.url} within {self.timeout:g} s") from None
+                    raise LLMError(f"openai: no answer from {self.url} within {self.timeout:g} s "
+                                   "(see --llm-timeout)") from None
             except (ConnectionError, OSError) as exc:
                 if attempt >= self.retries:
                     raise LLMError(f"openai: cannot reach {self.url}: {exc.strerror or exc}") from None
@@ -114,6 +168,34 @@ class OpenAICompatLLM:
         except (UnicodeDecodeError, json.JSONDecodeError):
             snippet = raw[:60].decode("utf-8", "replace")
             raise LLMError(f"openai: HTTP {status} from {self.url} is not JSON: {snippet!r}") from None
+
+
+class CallStats:
+    """What the server reported: HTTP requests, tokens, answers cut at max_tokens; seconds per LLM call."""
+
+    def __init__(self) -> None:
+        self.http_requests = self.prompt_tokens = self.completion_tokens = self.truncated = 0
+        self.latencies: list[float] = []
+
+    def as_dict(self) -> dict:
+        return {"http_requests": self.http_requests, "prompt_tokens": self.prompt_tokens,
+                "completion_tokens": self.completion_tokens, "truncated": self.truncated,
+                "latency_s": latency_summary(self.latencies)}
+
+
+def latency_summary(latencies: list[float]) -> dict:
+    """Median and 95th percentile (nearest rank) of the per-call latencies, in seconds."""
+    if not latencies:
+        return {"median": None, "p95": None}
+    ordered = sorted(latencies)
+    p95 = ordered[min(len(ordered) - 1, max(0, -(-95 * len(ordered) // 100) - 1))]
+    middle = len(ordered) // 2
+    median = ordered[middle] if len(ordered) % 2 else (ordered[middle - 1] + ordered[middle]) / 2
+    return {"median": round(median, 4), "p95": round(p95, 4)}
+
+
+def _count(value) -> int:
+    return value if isinstance(value, int) and not isinstance(value, bool) and value >= 0 else 0
 
 
 def _message(message: Message) -> dict:

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import difflib
 import json
+import threading
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -58,16 +59,19 @@ def load_records(path: Path) -> list[tuple[LLMRequest, LLMResponse]]:
 
 
 class RecordingLLM:
-    """Passes every request to ``inner`` and appends the call to ``path``."""
+    """Passes every request to ``inner`` and appends the call to ``path`` (one whole line per call, under a
+    lock, so that requests in flight on several threads never interleave their lines)."""
 
     def __init__(self, inner: LLM, path: Path) -> None:
         self.inner = inner
         self.path = Path(path)
+        self._lock = threading.Lock()
 
     def complete(self, request: LLMRequest) -> LLMResponse:
         response = self.inner.complete(request)
-        with self.path.open("a", encoding="utf-8", newline="\n") as out:
-            out.write(record_line(request, response) + "\n")
+        line = record_line(request, response) + "\n"
+        with self._lock, self.path.open("a", encoding="utf-8", newline="\n") as out:
+            out.write(line)
         return response
 
 
@@ -81,6 +85,7 @@ class ReplayLLM:
         for request, response in records:
             self.answers.setdefault(request.key(), []).append(response)
         self.served: dict[str, int] = {}
+        self._lock = threading.Lock()
 
     @classmethod
     def from_file(cls, path: Path) -> ReplayLLM:
@@ -91,8 +96,9 @@ class ReplayLLM:
         answers = self.answers.get(key)
         if not answers:
             raise LLMError(self._miss_message(request, key))
-        i = self.served.get(key, 0)
-        self.served[key] = i + 1
+        with self._lock:
+            i = self.served.get(key, 0)
+            self.served[key] = i + 1
         return answers[min(i, len(answers) - 1)]
 
     def _miss_message(self, request: LLMRequest, key: str) -> str:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import threading
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -85,10 +86,12 @@ def chat(system: str, user: str) -> tuple[Message, ...]:
 
 
 class MeteredLLM:
-    """Wraps any LLM: checks that it returned exactly n texts and counts calls and prompt characters."""
+    """Wraps any LLM: checks that it returned exactly n texts and counts calls and prompt characters
+    (under a lock: several requests may be in flight on threads)."""
 
     def __init__(self, inner: LLM) -> None:
         self.inner = inner
+        self._lock = threading.Lock()
         self.calls = 0
         self.prompt_chars = 0
         self.calls_by_purpose: dict[str, int] = {}
@@ -100,7 +103,8 @@ class MeteredLLM:
             raise LLMError(f"{request.purpose} request {request.key()[:12]}: asked for {request.n} texts, got {got}")
         if not all(isinstance(t, str) for t in response.texts):
             raise LLMError(f"{request.purpose} request {request.key()[:12]}: a response text is not a string")
-        self.calls += 1
-        self.prompt_chars += request.prompt_chars()
-        self.calls_by_purpose[request.purpose] = self.calls_by_purpose.get(request.purpose, 0) + 1
+        with self._lock:
+            self.calls += 1
+            self.prompt_chars += request.prompt_chars()
+            self.calls_by_purpose[request.purpose] = self.calls_by_purpose.get(request.purpose, 0) + 1
         return response

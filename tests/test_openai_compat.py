@@ -8,7 +8,7 @@ from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 
 import pytest
 
-from llm_stub.openai_compat import OpenAICompatLLM, png_data_url
+from llm_stub.openai_compat import LIMITS, OpenAICompatLLM, latency_summary, png_data_url
 from reference.llm import LLMError, LLMRequest, Message, chat
 
 
@@ -75,7 +75,7 @@ def test_a_plain_call_sends_model_messages_n_temperature_seed(server, monkeypatc
     sent = server.requests[0]
     assert sent == {"model": "test-model", "messages": [{"role": "system", "content": "sys"},
                                                         {"role": "user", "content": "Goal: test"}],
-                    "n": 2, "temperature": 0.7, "seed": 5}
+                    "n": 2, "temperature": 0.7, "seed": 5, "max_tokens": LIMITS["plan"][0]}
     assert server.headers[0]["Authorization"] == "Bearer sk-secret"
     assert "sk-secret" not in repr(llm.__dict__.get("url")) and "sk-secret" not in json.dumps(sent)
 
@@ -121,10 +121,64 @@ def test_missing_choices_is_a_clear_error(server):
         client(server.url).complete(request())
 
 
-def test_fewer_choices_than_asked_is_a_clear_error(server):
+def test_fewer_choices_than_asked_are_completed_one_call_each(server):
     server.replies = [(200, {}, {"choices": [{"message": {"content": "a"}}, {"message": {"content": "b"}}]})]
-    with pytest.raises(LLMError, match="asked .* for 3 choices, got 2"):
-        client(server.url).complete(request(n=3))
+    assert client(server.url).complete(request(n=3)).texts == ("a", "b", "answer 0 seed 7")
+    assert [(r["n"], r["seed"]) for r in server.requests] == [(3, 5), (1, 7)]
+
+
+def test_more_choices_than_asked_is_a_clear_error(server):
+    server.replies = [(200, {}, {"choices": [{"message": {"content": "a"}}, {"message": {"content": "b"}}]})]
+    with pytest.raises(LLMError, match="plan request to .*: asked for 1 choices, got 2"):
+        client(server.url).complete(request(n=1))
+
+
+def test_a_server_returning_no_choice_is_a_clear_error_not_a_loop(server):
+    server.replies = [(200, {}, {"choices": []})] * 2
+    with pytest.raises(LLMError, match="the server returned no choice"):
+        client(server.url).complete(request(n=2))
+
+
+def test_each_purpose_sends_its_own_cap_and_stop_sequences(server):
+    llm = client(server.url, limits={"report": (7, ("END",))})
+    for purpose in ("plan", "propose_actions", "future", "code_plan", "report", "something_new"):
+        llm.complete(LLMRequest(chat("s", "u"), purpose))
+    sent = {p: (r["max_tokens"], r.get("stop")) for p, r in
+            zip(("plan", "propose_actions", "future", "code_plan", "report", "something_new"), server.requests)}
+    assert sent["propose_actions"] == (LIMITS["propose_actions"][0], ["\n\n"])
+    assert sent["report"] == (7, ["END"])  # overridden
+    assert sent["something_new"] == (256, None)  # the default cap, no stop sequence
+    assert sent["future"][0] < sent["plan"][0] < sent["code_plan"][0]
+
+
+def test_usage_and_truncation_are_counted(server):
+    server.replies = [(200, {}, {"choices": [{"message": {"content": "x"}, "finish_reason": "length"}],
+                                 "usage": {"prompt_tokens": 11, "completion_tokens": 40}})]
+    llm = client(server.url)
+    llm.complete(request())
+    stats = llm.stats.as_dict()
+    assert (stats["http_requests"], stats["prompt_tokens"], stats["completion_tokens"], stats["truncated"]) == \
+        (1, 11, 40, 1)
+    assert stats["latency_s"]["median"] is not None
+
+
+def test_latency_summary_is_the_median_and_nearest_rank_p95():
+    assert latency_summary([]) == {"median": None, "p95": None}
+    assert latency_summary([3.0, 1.0, 2.0, 4.0]) == {"median": 2.5, "p95": 4.0}
+    assert latency_summary([float(i) for i in range(1, 101)])["p95"] == 95.0
+
+
+def test_a_timeout_names_the_purpose_the_server_and_the_option(server):
+    server.replies = [("sleep", 1.0, None)]
+    with pytest.raises(LLMError, match=r"openai: plan request: no answer from http://127.0.0.1:\d+/v1/chat/completions "
+                                       r"within 0.2 s \(see --llm-timeout\)|openai: plan request: cannot reach .* "
+                                       r"no answer within 0.2 s \(see --llm-timeout\)"):
+        client(server.url, timeout=0.2, retries=0).complete(request())
+
+
+def test_a_non_positive_timeout_is_refused():
+    with pytest.raises(LLMError, match="timeout must be positive"):
+        OpenAICompatLLM("http://127.0.0.1:1/v1", "m", timeout=0)
 
 
 def test_a_timeout_is_a_clear_error(server):
