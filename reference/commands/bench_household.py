@@ -71,7 +71,7 @@ def _check(args) -> None:
     from reference.harness.llms import make_llm
     from reference.llm import LLMError
     try:
-        make_llm(args.llm, args.model, None, ScriptedHouseholdLLM, args.api_key_env)  # a bad --llm: one line, now
+        make_llm(args.llm, args.model, None, ScriptedHouseholdLLM, args.api_key_env, args.llm_timeout)  # a bad --llm: one line, now
     except LLMError as exc:
         raise CommandError(str(exc)) from None
 
@@ -84,9 +84,9 @@ def _job(job: tuple, llm_spec: tuple | None = None) -> dict:
 
     method, split, difficulty, index, seed = job
     factory = None
-    if llm_spec is not None:  # (--llm, --model, --record, --api-key-env)
-        spec, model, record, key_env = llm_spec
-        factory = lambda: make_llm(spec, model, record, ScriptedHouseholdLLM, key_env)  # noqa: E731
+    if llm_spec is not None:  # (--llm, --model, --record, --api-key-env, --llm-timeout)
+        spec, model, record, key_env, timeout = llm_spec
+        factory = lambda: make_llm(spec, model, record, ScriptedHouseholdLLM, key_env, timeout)  # noqa: E731
     start = time.perf_counter()
     out = run_episode(method, household.task(split, difficulty, index), seed, llm_factory=factory)
     return {**out, "wall_s": time.perf_counter() - start}
@@ -163,7 +163,7 @@ def _print(table: list[dict], as_json: bool, extra: dict | None = None) -> None:
 def _run(args, methods, splits) -> list[dict]:
     _check(args)
     jobs = _jobs(methods, splits, args.seeds, args.limit)
-    llm_spec = (args.llm, args.model, str(args.record) if args.record else None, args.api_key_env)
+    llm_spec = (args.llm, args.model, str(args.record) if args.record else None, args.api_key_env, args.llm_timeout)
     return rows(jobs, run_jobs(jobs, args.workers, llm_spec), args.seeds)
 
 

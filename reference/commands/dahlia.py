@@ -86,7 +86,7 @@ def _dahlia(args) -> int:
     render = Path(args.render) if args.render else None
     if render is not None:
         render.mkdir(parents=True, exist_ok=True)
-    llm = make_llm(args.llm, args.model, args.record, args.api_key_env)
+    llm = make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout)
     config = dahlia.Config(max_episodes=args.max_episodes, seed=args.seed)
     tabletop_env(args.task, args.seed)  # bad task / seed: one-line error before anything runs
     result, success, env = run_episode(args.task, args.seed, args.variant, llm, config, args.images, render)
@@ -167,8 +167,8 @@ def _bench(args) -> int:
     all_tasks = TABLE3 + TABLE4
     tasks = _split(args.tasks, all_tasks, "task")
     variants = _split(args.variants, BENCH_ORDER, "variant")
-    make_llm(args.llm, args.model, None, args.api_key_env)  # a bad --llm is one line before anything runs
-    factory = lambda: make_llm(args.llm, args.model, args.record, args.api_key_env)  # noqa: E731
+    make_llm(args.llm, args.model, None, args.api_key_env, args.llm_timeout)  # a bad --llm is one line before anything runs
+    factory = lambda: make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout)  # noqa: E731
     rates = bench_rates(tasks, variants, args.seeds, lambda line: print(line, file=sys.stderr), factory)
     if args.json:
         print(json.dumps({"table": args.table, "seeds": args.seeds, "success_rate": rates,

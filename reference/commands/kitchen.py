@@ -71,7 +71,7 @@ def _run(args) -> int:
     render = Path(args.render) if args.render else None
     if render is not None:
         render.mkdir(parents=True, exist_ok=True)
-    llm = make_llm(args.llm, args.model, args.record, args.api_key_env)
+    llm = make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout)
     result, success, env = run_episode(args.task, args.seed, args.variant, llm,
                                        dahlia.Config(max_episodes=args.max_episodes, seed=args.seed),
                                        render_dir=render)

@@ -83,8 +83,8 @@ def _table5(args) -> int:
     _check_seeds(args.seeds)
     tasks = _tasks(args.tasks)
     from reference.harness.tabletop import make_llm
-    make_llm(args.llm, args.model, None, args.api_key_env)  # a bad --llm: one line before anything runs
-    factory = lambda: make_llm(args.llm, args.model, args.record, args.api_key_env)  # noqa: E731
+    make_llm(args.llm, args.model, None, args.api_key_env, args.llm_timeout)  # a bad --llm: one line before anything runs
+    factory = lambda: make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout)  # noqa: E731
     rates = table5_rates(tasks, args.seeds, lambda line: print(line, file=sys.stderr), factory)
     if args.json:
         print(json.dumps(rates, sort_keys=True))

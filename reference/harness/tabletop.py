@@ -74,13 +74,13 @@ def tabletop_env(task: str, seed: int):
 
 
 def make_llm(spec: str, model: str | None = None, record: str | None = None,
-             api_key_env: str = "OPENAI_API_KEY") -> MeteredLLM:
+             api_key_env: str = "OPENAI_API_KEY", timeout: float = 120.0) -> MeteredLLM:
     """--llm scripted | replay:FILE | openai:URL (with --model NAME); --record FILE wraps any of them."""
     from llm_stub.tabletop import ScriptedTabletopLLM
     from reference.harness import llms
 
     try:
-        return llms.make_llm(spec, model, record, ScriptedTabletopLLM, api_key_env)
+        return llms.make_llm(spec, model, record, ScriptedTabletopLLM, api_key_env, timeout)
     except LLMError as exc:
         raise CommandError(str(exc)) from None
 

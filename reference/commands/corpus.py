@@ -1,0 +1,109 @@
+"""`lhref corpus collect|rates`: a real model's answers to the project's own requests, and their parse rates.
+
+``collect`` takes the requests of existing recordings (every purpose the algorithms ask: plans,
+alternatives, action lines, futures, CoT and ProgPrompt plans, DAHLIA code plans, reports, LMPs),
+picks up to ``--per-purpose`` distinct requests of each purpose (those with the smallest keys: a
+fixed, content-addressed choice), asks ``--llm`` for them with ``--concurrency`` in flight, and
+writes the answers as a recording in that fixed order. ``rates`` reads such a recording and prints
+the parse rate of each purpose (`reference.harness.parse_audit`) and, with ``--log``, every answer
+that did not parse with the reason.
+"""
+
+from __future__ import annotations
+
+import json
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+from reference.commands import CommandError
+
+
+def register(sub) -> None:
+    from reference.harness.llms import add_llm_arguments
+
+    parser = sub.add_parser("corpus", help="collect a real model's answers to recorded requests; their parse rates",
+                            description="A corpus of real answers for every purpose, and the parse rate per purpose.")
+    actions = parser.add_subparsers(dest="corpus_action", metavar="ACTION", required=True)
+    collect = actions.add_parser("collect", help="ask --llm the requests of recordings, write a recording")
+    collect.add_argument("sources", nargs="+", type=Path, metavar="RECORDING", help="recordings to take requests from")
+    collect.add_argument("--per-purpose", type=int, default=20, help="distinct requests per purpose (default 20)")
+    collect.add_argument("--concurrency", type=int, default=1, help="requests in flight (default 1)")
+    collect.add_argument("--out", type=Path, required=True, help="the corpus file to write (JSON Lines)")
+    add_llm_arguments(collect)
+    collect.set_defaults(handler=_collect)
+    rates = actions.add_parser("rates", help="the parse rate per purpose of a recording")
+    rates.add_argument("corpus", type=Path, help="a recording (JSON Lines)")
+    rates.add_argument("--log", type=Path, metavar="FILE", help="write every unparsed answer with its reason")
+    rates.add_argument("--json", action="store_true", help="print one JSON object")
+    rates.set_defaults(handler=_rates)
+
+
+def pick_requests(records, per_purpose: int) -> list:
+    """Up to ``per_purpose`` distinct requests of each purpose, smallest keys first; purposes in name order."""
+    by_purpose: dict[str, dict] = {}
+    for request, _ in records:
+        by_purpose.setdefault(request.purpose, {})[request.key()] = request
+    return [table[key] for purpose, table in sorted(by_purpose.items()) for key in sorted(table)[:per_purpose]]
+
+
+def _load(paths) -> list:
+    from llm_stub.recorded import load_records
+    from reference.llm import LLMError
+
+    try:
+        return [r for path in paths for r in load_records(path)]
+    except LLMError as exc:
+        raise CommandError(str(exc)) from None
+
+
+def _collect(args) -> int:
+    from llm_stub.recorded import record_line
+    from reference.harness.llms import make_llm
+    from reference.llm import LLMError
+
+    if args.per_purpose < 1 or args.concurrency < 1:
+        raise CommandError("--per-purpose and --concurrency must be at least 1")
+    if args.llm == "scripted":
+        raise CommandError("corpus collect needs a model: --llm openai:URL --model NAME (or replay:FILE)")
+    requests = pick_requests(_load(args.sources), args.per_purpose)
+    try:
+        llm = make_llm(args.llm, args.model, None, None, args.api_key_env, args.llm_timeout)
+    except LLMError as exc:
+        raise CommandError(str(exc)) from None
+
+    def ask(request):
+        try:
+            return record_line(request, llm.complete(request))
+        except LLMError as exc:  # a failed request is reported, the corpus goes on
+            print(f"corpus: {exc}", flush=True)
+            return None
+
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    written = 0
+    with ThreadPoolExecutor(max_workers=args.concurrency) as pool, args.out.open("w", encoding="utf-8",
+                                                                                  newline="\n") as out:
+        for line in pool.map(ask, requests):  # map keeps the fixed order
+            if line is not None:
+                out.write(line + "\n")
+                out.flush()
+                written += 1
+    print(f"corpus: {written} of {len(requests)} requests answered into {args.out}")
+    return 0 if written == len(requests) else 1
+
+
+def _rates(args) -> int:
+    from reference.harness.parse_audit import audit
+
+    rates, log = audit(_load([args.corpus]))
+    table = {purpose: rate.as_dict() for purpose, rate in rates.items()}
+    if args.log:
+        args.log.write_text("".join(json.dumps(e, sort_keys=True) + "\n" for e in log), encoding="utf-8")
+    if args.json:
+        print(json.dumps({"corpus": args.corpus.name, "parse_rate": table}, sort_keys=True))
+        return 0
+    print(f"{'purpose':18s} {'rate':>5s} {'parsed':>7s}  reasons")
+    for purpose, rate in table.items():
+        shown = "-" if rate["rate"] is None else f"{rate['rate']:.2f}"
+        reasons = "; ".join(f"{k} x{v}" for k, v in rate["reasons"].items())
+        print(f"{purpose:18s} {shown:>5s} {rate['parsed']:>3d}/{rate['answers']:<3d}  {reasons}")
+    return 0
