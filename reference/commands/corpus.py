@@ -12,6 +12,7 @@ that did not parse with the reason.
 from __future__ import annotations
 
 import json
+import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -29,6 +30,8 @@ def register(sub) -> None:
     collect.add_argument("--per-purpose", type=int, default=20, help="distinct requests per purpose (default 20)")
     collect.add_argument("--concurrency", type=int, default=1, help="requests in flight (default 1)")
     collect.add_argument("--out", type=Path, required=True, help="the corpus file to write (JSON Lines)")
+    collect.add_argument("--resume", action="store_true",
+                         help="keep the requests --out already answers and append the others")
     add_llm_arguments(collect)
     collect.set_defaults(handler=_collect)
     rates = actions.add_parser("rates", help="the parse rate per purpose of a recording")
@@ -66,6 +69,9 @@ def _collect(args) -> int:
     if args.llm == "scripted":
         raise CommandError("corpus collect needs a model: --llm openai:URL --model NAME (or replay:FILE)")
     requests = pick_requests(_load(args.sources), args.per_purpose)
+    if args.resume and args.out.exists():
+        done = {request.key() for request, _ in _load([args.out])}
+        requests = [r for r in requests if r.key() not in done]
     try:
         llm = make_llm(args.llm, args.model, None, None, args.api_key_env, args.llm_timeout)
     except LLMError as exc:
@@ -79,15 +85,17 @@ def _collect(args) -> int:
             return None
 
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    written = 0
-    with ThreadPoolExecutor(max_workers=args.concurrency) as pool, args.out.open("w", encoding="utf-8",
-                                                                                  newline="\n") as out:
+    written, start = 0, time.perf_counter()
+    with ThreadPoolExecutor(max_workers=args.concurrency) as pool, args.out.open(
+            "a" if args.resume else "w", encoding="utf-8", newline="\n") as out:
         for line in pool.map(ask, requests):  # map keeps the fixed order
             if line is not None:
                 out.write(line + "\n")
                 out.flush()
                 written += 1
-    print(f"corpus: {written} of {len(requests)} requests answered into {args.out}")
+    wall = time.perf_counter() - start
+    print(f"corpus: {written} of {len(requests)} requests answered into {args.out} in {wall:.1f} s "
+          f"({written / wall:.3f} calls/s, {args.concurrency} in flight)")
     return 0 if written == len(requests) else 1
 
 
