@@ -29,6 +29,7 @@ def register(sub) -> None:
     collect.add_argument("sources", nargs="+", type=Path, metavar="RECORDING", help="recordings to take requests from")
     collect.add_argument("--per-purpose", type=int, default=20, help="distinct requests per purpose (default 20)")
     collect.add_argument("--concurrency", type=int, default=1, help="requests in flight (default 1)")
+    collect.add_argument("--purposes", metavar="LIST", help="comma-separated purposes to ask (default: all)")
     collect.add_argument("--out", type=Path, required=True, help="the corpus file to write (JSON Lines)")
     collect.add_argument("--resume", action="store_true",
                          help="keep the requests --out already answers and append the others")
@@ -69,11 +70,14 @@ def _collect(args) -> int:
     if args.llm == "scripted":
         raise CommandError("corpus collect needs a model: --llm openai:URL --model NAME (or replay:FILE)")
     requests = pick_requests(_load(args.sources), args.per_purpose)
+    if args.purposes:
+        wanted = set(args.purposes.split(","))
+        requests = [r for r in requests if r.purpose in wanted]
     if args.resume and args.out.exists():
         done = {request.key() for request, _ in _load([args.out])}
         requests = [r for r in requests if r.key() not in done]
     try:
-        llm = make_llm(args.llm, args.model, None, None, args.api_key_env, args.llm_timeout)
+        llm = make_llm(args.llm, args.model, args.record, None, args.api_key_env, args.llm_timeout)
     except LLMError as exc:
         raise CommandError(str(exc)) from None
 
