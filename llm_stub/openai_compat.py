@@ -8,7 +8,8 @@ model that never stops cannot fill its context). A server that returns fewer
 choices than ``n`` (llama.cpp's returns one) is asked again for the missing ones,
 one call each, with seeds ``seed + k`` where ``k`` is the number of choices
 already in hand, so the emulated samples are as reproducible as the server's
-seeding. The API key comes from an environment variable and is sent only as the
+seeding; a server that refuses ``n > 1`` with HTTP 400 (llama.cpp allows at
+most its slot count) is asked the same way, one sample per call, from then on. The API key comes from an environment variable and is sent only as the
 Authorization header: never printed, logged or recorded. Images in a message
 (PNG data URLs) are sent as ``image_url`` parts so that a vision model can be
 the reporter.
@@ -79,11 +80,22 @@ class OpenAICompatLLM:
         self.limits = {**LIMITS, **(limits or {})}
         self._api_key = os.environ.get(api_key_env, "")
         self._lock = threading.Lock()
+        self._one_per_call = False  # set once the server has refused n > 1
         self.stats = CallStats()
 
     def complete(self, request: LLMRequest) -> LLMResponse:
         start = time.monotonic()
-        texts = self._choices(request, request.n, request.seed)
+        texts = None
+        if request.n > 1 and not self._one_per_call:
+            try:
+                texts = self._choices(request, request.n, request.seed)
+            except HTTPStatusError as exc:  # llama.cpp refuses n above its slot count with HTTP 400
+                if exc.status != 400:
+                    raise
+        if texts is None:
+            texts = self._choices(request, 1, request.seed)
+            if request.n > 1:
+                self._one_per_call = True  # n=1 worked where n>1 did not: ask one sample per call from now on
         while len(texts) < request.n:  # the server returned fewer choices: ask for each missing one
             more = self._choices(request, 1, request.seed + len(texts))
             if not more:
@@ -105,7 +117,8 @@ class OpenAICompatLLM:
         try:
             data = self._post(json.dumps(body).encode("utf-8"))
         except LLMError as exc:
-            raise LLMError(f"openai: {request.purpose} request: {str(exc).removeprefix('openai: ')}") from None
+            exc.args = (f"openai: {request.purpose} request: {str(exc).removeprefix('openai: ')}",)
+            raise exc from None
         choices = data.get("choices") if isinstance(data, dict) else None
         if not isinstance(choices, list):
             raise LLMError(f"openai: the response from {self.url} has no 'choices' list")
@@ -141,7 +154,8 @@ class OpenAICompatLLM:
                 status, raw = exc.code, exc.read()
                 retryable = status == 429 or status >= 500
                 if not retryable or attempt >= self.retries:
-                    raise LLMError(f"openai: HTTP {status} from {self.url}: {_error_text(raw)}") from None
+                    raise HTTPStatusError(status, f"openai: HTTP {status} from {self.url}: {_error_text(raw)}") \
+                        from None
                 if status == 429:
                     wait = _retry_after(exc.headers.get("Retry-After"), wait)
             except urllib.error.URLError as exc:
@@ -168,6 +182,14 @@ class OpenAICompatLLM:
         except (UnicodeDecodeError, json.JSONDecodeError):
             snippet = raw[:60].decode("utf-8", "replace")
             raise LLMError(f"openai: HTTP {status} from {self.url} is not JSON: {snippet!r}") from None
+
+
+class HTTPStatusError(LLMError):
+    """The server answered with an HTTP error status (after any retries)."""
+
+    def __init__(self, status: int, message: str) -> None:
+        super().__init__(message)
+        self.status = status
 
 
 class CallStats:

@@ -9,8 +9,9 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 
-# "Navigate(kitchen)", "2. Acquire(plate,fridge)", "- Place(plate, table)"
-_SUBTASK = re.compile(r"^\s*(?:[-*]|\d+[.)])?\s*([A-Z][A-Za-z]*)\s*\(([^()]*)\)\s*\.?\s*$")
+# "Navigate(kitchen)", "2. Acquire(plate,fridge)", "- Place(plate, table)", "Subtask: Open(fridge)" (the label
+# the prompts use, as real models echo it: "Subtask:" or "subtask:", then the subtask)
+_SUBTASK = re.compile(r"^\s*(?:[-*]|\d+[.)])?\s*(?:[Ss]ubtask:\s*)?([A-Z][A-Za-z]*)\s*\(([^()]*)\)\s*\.?\s*$")
 # "[PutIn] <plate> (12) <dishwasher> (7)"; "(1.12)" is accepted as VirtualHome writes it
 _ACTION = re.compile(r"^\s*(?:[-*]|\d+[.)])?\s*(\[[A-Za-z]+\](?:\s*<[^<>]+>\s*\(\d+(?:\.\d+)?\)){0,2})\s*$")
 _DONE = re.compile(r"^\s*done\.?\s*$", re.IGNORECASE)

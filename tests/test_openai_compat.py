@@ -209,3 +209,20 @@ def test_images_are_sent_as_image_url_parts(server):
 def test_a_bad_base_url_is_refused():
     with pytest.raises(LLMError, match="must start with http"):
         OpenAICompatLLM("localhost:8000", "m")
+
+
+def test_a_server_that_refuses_n_above_its_slots_is_asked_one_sample_per_call_from_then_on(server):
+    refusal = (400, {}, {"error": {"message": "Field 'n': Value must be between 1 <= value <= 2, but got 3"}})
+    server.replies = [refusal]
+    llm = client(server.url)
+    assert llm.complete(request(n=3)).texts == ("answer 0 seed 5", "answer 0 seed 6", "answer 0 seed 7")
+    assert [(r["n"], r["seed"]) for r in server.requests] == [(3, 5), (1, 5), (1, 6), (1, 7)]
+    llm.complete(request(n=2))
+    assert [r["n"] for r in server.requests[4:]] == [1, 1]  # no second refusal
+
+
+def test_a_400_that_n_one_does_not_cure_is_reported(server):
+    bad = (400, {}, {"error": {"message": "the prompt is longer than the context"}})
+    server.replies = [bad, bad]
+    with pytest.raises(LLMError, match="propose_actions request: HTTP 400 from .*: the prompt is longer than the context"):
+        client(server.url).complete(LLMRequest(chat("s", "u"), "propose_actions", n=3))
