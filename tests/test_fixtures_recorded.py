@@ -18,9 +18,11 @@ def test_every_recording_replays_and_matches_the_scripted_llm(capsys):
 
 def test_the_manifest_lists_every_recording():
     manifest = json.loads((fixtures.RECORDED / "MANIFEST.json").read_text(encoding="utf-8"))
-    assert sorted(manifest) == sorted(fixtures.RECORDINGS)
+    assert sorted(manifest) == sorted({**fixtures.RECORDINGS, **fixtures.REAL_RECORDINGS})
     for name, entry in manifest.items():
         assert (fixtures.RECORDED / entry["file"]).exists(), name
+    for name in fixtures.REAL_RECORDINGS:  # no code here wrote these answers: nothing scripted to compare with
+        assert manifest[name]["stub"] is None and manifest[name]["model"] == fixtures.REAL_MODEL
 
 
 def _copy(tmp_path, monkeypatch, name):

@@ -6,7 +6,8 @@ LLM answered, and the SHA-256 of the command's output. `verify` checks, for ever
 1. replaying it (`--llm replay:FILE`) reproduces the recorded output byte for byte (a prompt template
    that changed shows up as a replay miss naming the request), and
 2. the scripted LLM still gives every recorded answer (a changed error model shows up as a
-   response that no longer matches, naming the file, line and purpose);
+   response that no longer matches, naming the file, line and purpose); a real model's transcript
+   (``"stub": null`` and its ``"model"``, recorded with `--llm openai:...`) is only replayed;
 
 and, for every `tta.episode` and `dahlia.episode` vector, that re-recording it gives the same LLM
 transcript (the first differing call is named).
@@ -42,6 +43,16 @@ RECORDINGS = {
     "table5-one-seed": ("tabletop", ["bench", "table5", "--seeds", "1", "--json"]),
 }
 
+# name -> command: transcripts of a real model (SmolLM2-135M-Instruct, Q4_1, on llama.cpp's server), named by
+# model and quantisation; `fixtures record --real` starts the local server and re-records them
+REAL_MODEL = "smollm2-135m-instruct-q4_1"
+REAL_RECORDINGS = {
+    f"{REAL_MODEL}-tta-base-simple-0000": ["tta", "--split", "base", "--difficulty", "simple", "--task", "0",
+                                            "--json"],
+    f"{REAL_MODEL}-dahlia-A-seed0-1episode": ["dahlia", "--task", "A", "--seed", "0", "--max-episodes", "1",
+                                               "--json"],
+}
+
 
 def register(sub) -> None:
     parser = sub.add_parser("fixtures", help="record LLM transcripts, or verify that they still replay",
@@ -50,6 +61,8 @@ def register(sub) -> None:
     record = fixtures_sub.add_parser("record", help="re-run every recorded command with the scripted LLM, recording",
                                      description="Rewrites fixtures/recorded/*.jsonl and MANIFEST.json.")
     record.add_argument("--only", metavar="NAME", help="record this one only")
+    record.add_argument("--real", action="store_true",
+                        help="re-record the real model's transcripts instead (starts `lhref local-llm`'s server)")
     record.set_defaults(handler=_record)
     verify = fixtures_sub.add_parser("verify", help="replay every recording and report any drift",
                                      description="Exit status 1 when a replay differs, a request is no longer "
@@ -86,7 +99,37 @@ def _without_timings(value):
     return value
 
 
+def _record_real(args, manifest: dict) -> None:
+    from llm_stub.local_server import LocalServer, LocalServerError
+
+    try:
+        with LocalServer() as server:
+            for name, argv in REAL_RECORDINGS.items():
+                if args.only and name != args.only:
+                    continue
+                path = RECORDED / f"{name}.jsonl"
+                path.unlink(missing_ok=True)
+                status, out, err = _run([*argv, "--llm", f"openai:{server.base_url}", "--model", server.name,
+                                         "--llm-timeout", "900", "--record", str(path)])
+                if status != 0:
+                    raise CommandError(f"{name}: the command failed: {err.strip()}")
+                manifest[name] = {"file": path.name, "stub": None, "model": server.name, "command": argv,
+                                  "output_sha256": _digest(out)}
+                print(f"{name}: {len(path.read_text(encoding='utf-8').splitlines())} calls", flush=True)
+    except LocalServerError as exc:
+        raise CommandError(str(exc)) from None
+
+
 def _record(args) -> int:
+    known = REAL_RECORDINGS if args.real else RECORDINGS
+    if args.only and args.only not in known:
+        raise CommandError(f"unknown recording {args.only!r}; known: {', '.join(known)}")
+    if args.real:
+        RECORDED.mkdir(parents=True, exist_ok=True)
+        manifest = _manifest() if (RECORDED / "MANIFEST.json").exists() else {}
+        _record_real(args, manifest)
+        _write_manifest(manifest)
+        return 0
     if args.only and args.only not in RECORDINGS:
         raise CommandError(f"unknown recording {args.only!r}; known: {', '.join(RECORDINGS)}")
     RECORDED.mkdir(parents=True, exist_ok=True)
@@ -101,9 +144,13 @@ def _record(args) -> int:
             raise CommandError(f"{name}: the command failed: {err.strip()}")
         manifest[name] = {"file": path.name, "stub": stub, "command": argv, "output_sha256": _digest(out)}
         print(f"{name}: {len(path.read_text(encoding='utf-8').splitlines())} calls", flush=True)
+    _write_manifest(manifest)
+    return 0
+
+
+def _write_manifest(manifest: dict) -> None:
     text = json.dumps(dict(sorted(manifest.items())), indent=2, sort_keys=True) + "\n"
     (RECORDED / "MANIFEST.json").write_text(text, encoding="utf-8")
-    return 0
 
 
 def _manifest() -> dict:
@@ -142,6 +189,8 @@ def verify_recording(name: str, entry: dict) -> list[str]:
         problems.append(f"{path.name}: the replay failed: {err.strip().removeprefix('lhref: error: ')}")
     elif _digest(out) != entry["output_sha256"]:
         problems.append(f"{path.name}: the replayed output differs from the recorded run")
+    if entry.get("stub") is None:  # a real model's transcript (entry["model"]): no scripted LLM to compare with
+        return problems
     try:
         drift = stub_drift(load_records(path), _stub(entry["stub"]), path.name)
     except LLMError as exc:
