@@ -184,3 +184,17 @@ def test_the_server_dies_with_a_killed_parent():
     finally:
         proc.kill()
     assert not alive(pid)
+
+
+@pytest.mark.real_llm
+def test_serve_stops_on_sigint_even_when_started_as_a_background_job():
+    require_real_llm()
+    # a shell starts `lhref local-llm serve &` with SIGINT ignored; serve must still stop on it
+    proc = _lhref("local-llm", "serve", preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
+    try:
+        pid = _server_pid(proc.stdout.readline())
+        proc.send_signal(signal.SIGINT)
+        assert proc.wait(30) == 130
+    finally:
+        proc.kill()
+    assert not alive(pid)

@@ -80,9 +80,11 @@ def _raise_interrupt(signum, frame) -> None:
 
 
 def _terminate_as_interrupt() -> None:
-    """SIGTERM ends the command the way Ctrl-C does, so the server is stopped on the way out."""
+    """SIGTERM and SIGINT end the command the way Ctrl-C does, so the server is stopped on the way out
+    (SIGINT too: a shell starts a background job with SIGINT ignored, and `serve` must still stop on it)."""
     if threading.current_thread() is threading.main_thread():
         signal.signal(signal.SIGTERM, _raise_interrupt)
+        signal.signal(signal.SIGINT, _raise_interrupt)
 
 
 def _serve(args) -> int:
