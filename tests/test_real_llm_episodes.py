@@ -1,15 +1,18 @@
 """One TTA* episode and one DAHLIA episode end to end with a real model (SmolLM2-135M on llama.cpp's server).
 
+The server is started by the test (or passed in: `lhref local-llm run -- pytest -m real_llm`).
 Each run is recorded with --record, then replayed with --llm replay: and must print the same bytes.
 What is asserted is the pipeline, not the score: every request was answered (and recorded), every
 answer was either parsed or rejected with a reason, and the episode ended with a result.
 """
 
 import json
+import os
+from types import SimpleNamespace
 
 import pytest
 
-from llm_stub.local_server import LocalServer
+from llm_stub.local_server import SMOLLM2_NAME, LocalServer
 from llm_stub.recorded import load_records
 from real_llm import require_real_llm
 from reference.commands.fixtures import _run
@@ -23,6 +26,10 @@ DAHLIA = ["dahlia", "--task", "A", "--seed", "0", "--max-episodes", "1", "--json
 
 @pytest.fixture(scope="module")
 def server():
+    """A server started here, or the one `lhref local-llm run -- pytest -m real_llm` passes in LHREF_LLM_URL."""
+    if os.environ.get("LHREF_LLM_URL"):
+        yield SimpleNamespace(base_url=os.environ["LHREF_LLM_URL"], name=os.environ.get("LHREF_LLM_MODEL", SMOLLM2_NAME))
+        return
     require_real_llm()
     with LocalServer() as running:
         yield running

@@ -1,0 +1,46 @@
+"""The corpus of real answers (SmolLM2-135M-Instruct Q4_1 to the project's own requests, every purpose).
+
+`tests/corpus/*.jsonl` were collected with `lhref corpus collect` (README "Run with a real model");
+`tests/corpus/parse_rates.json` is what `lhref corpus rates --json` measured on them, as
+docs/benchmarks.md reports it. A parser change that moves a rate shows up here, and no answer,
+however odd, makes a parser raise.
+"""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from llm_stub.recorded import load_records
+from reference.harness.parse_audit import PARSERS, audit, verdict
+
+CORPUS = Path(__file__).parent / "corpus"
+FILES = sorted(CORPUS.glob("*.jsonl"))
+
+
+def measured() -> dict:
+    return json.loads((CORPUS / "parse_rates.json").read_text(encoding="utf-8"))
+
+
+def test_the_corpus_holds_real_answers_from_tta_the_baselines_and_dahlia():
+    records = [r for path in FILES for r in load_records(path)]
+    purposes = {request.purpose for request, _ in records}
+    assert purposes >= {"plan", "alternatives", "propose_actions", "cot_plan", "code_plan", "report"}
+    assert set(measured()) == {path.name for path in FILES}  # every file measured, none dropped
+
+
+@pytest.mark.parametrize("path", FILES, ids=lambda p: p.name)
+def test_parse_rates_are_what_the_docs_report(path):
+    rates, log = audit(load_records(path))
+    assert {p: r.as_dict() for p, r in rates.items()} == measured()[path.name]
+    assert all(entry["reason"] for entry in log)
+    assert len(log) == sum(r.answers - r.parsed for r in rates.values())
+
+
+def test_every_parser_survives_hostile_text():
+    hostile = ["", "\x00\x01", "\ufffd" * 1000, "(" * 5000, "[" * 5000 + "]", "```python\n" + "(" * 3000 + "\n```",
+               "{" * 2000, '{"success": true, "residuals": [' * 500, "1e999999", "9" * 5000, "\n" * 10000]
+    for purpose in PARSERS:
+        for text in hostile:
+            v = verdict(purpose, text)
+            assert v.ok or v.reason, (purpose, text[:20])
