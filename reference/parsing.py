@@ -18,7 +18,8 @@ from dataclasses import dataclass, field
 _WS = "[ \t]*"
 _MARKER = r"(?:(?:[-*]|[0-9]+[.)])[ \t]*)?"  # "- ", "* ", "1. ", "2) ", or none
 # "Navigate(kitchen)", "2. Acquire(plate,fridge)", "- Place(plate, table)."
-_SUBTASK = re.compile(rf"{_WS}{_MARKER}([A-Z][A-Za-z]*){_WS}\(([^()]*)\){_WS}\.?{_WS}", re.ASCII)
+_LABEL = r"(?:[Ss]ubtask:[ \t]*)?"  # the prompts' "Subtask:" label, as real models echo it, or none
+_SUBTASK = re.compile(rf"{_WS}{_MARKER}{_LABEL}([A-Z][A-Za-z]*){_WS}\(([^()]*)\){_WS}\.?{_WS}", re.ASCII)
 # one argument of a script line: "<plate> (12)", "<kitchen cabinet>(1.12)"
 _CLASS = r"[A-Za-z0-9_]+(?:[ \t]+[A-Za-z0-9_]+)*"
 _ID = r"[0-9]+(?:\.[0-9]+)?"

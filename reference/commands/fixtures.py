@@ -6,7 +6,8 @@ LLM answered, and the SHA-256 of the command's output. `verify` checks, for ever
 1. replaying it (`--llm replay:FILE`) reproduces the recorded output byte for byte (a prompt template
    that changed shows up as a replay miss naming the request), and
 2. the scripted LLM still gives every recorded answer (a changed error model shows up as a
-   response that no longer matches, naming the file, line and purpose);
+   response that no longer matches, naming the file, line and purpose); a real model's transcript
+   (``"stub": null`` and its ``"model"``, recorded with `--llm openai:...`) is only replayed;
 
 and, for every `tta.episode` and `dahlia.episode` vector, that re-recording it gives the same LLM
 transcript (the first differing call is named).
@@ -45,6 +46,16 @@ RECORDINGS = {
     "table5-one-seed": ("tabletop", ["bench", "table5", "--seeds", "1", "--json"]),
 }
 
+# name -> command: transcripts of a real model (SmolLM2-135M-Instruct, Q4_1, on llama.cpp's server), named by
+# model and quantisation; `fixtures record --real` starts the local server and re-records them
+REAL_MODEL = "smollm2-135m-instruct-q4_1"
+REAL_RECORDINGS = {
+    f"{REAL_MODEL}-tta-base-simple-0000": ["tta", "--split", "base", "--difficulty", "simple", "--task", "0",
+                                            "--json"],
+    f"{REAL_MODEL}-dahlia-A-seed0-1episode": ["dahlia", "--task", "A", "--seed", "0", "--max-episodes", "1",
+                                               "--json"],
+}
+
 
 def register(sub) -> None:
     parser = sub.add_parser("fixtures", help="record LLM transcripts, or verify that they still replay",
@@ -53,6 +64,8 @@ def register(sub) -> None:
     record = fixtures_sub.add_parser("record", help="re-run every recorded command with the scripted LLM, recording",
                                      description="Rewrites fixtures/recorded/*.jsonl and MANIFEST.json.")
     record.add_argument("--only", metavar="NAME", help=f"record this one only (default: all of {', '.join(RECORDINGS)})")
+    record.add_argument("--real", action="store_true",
+                        help="re-record the real model's transcripts instead (starts `lhref local-llm`'s server)")
     record.set_defaults(handler=_record)
     verify = fixtures_sub.add_parser("verify", help="replay every recording and report any drift",
                                      description="Exit status 1 when a replay differs, a request is no longer "
@@ -89,24 +102,62 @@ def _without_timings(value):
     return value
 
 
+def _record_real(args, manifest: dict) -> None:
+    from llm_stub.local_server import LocalServer, LocalServerError
+
+    try:
+        with LocalServer() as server:
+            for name, argv in REAL_RECORDINGS.items():
+                if args.only and name != args.only:
+                    continue
+                path = RECORDED / f"{name}.jsonl"
+                path.unlink(missing_ok=True)
+                status, out, err = _run([*argv, "--llm", f"openai:{server.base_url}", "--model", server.name,
+                                         "--llm-timeout", "900", "--record", str(path)])
+                if status != 0:
+                    raise CommandError(f"{name}: the command failed: {err.strip()}")
+                manifest[name] = {"file": path.name, "stub": None, "model": server.name, "command": argv,
+                                  "output_sha256": _digest(out)}
+                print(f"{name}: {len(path.read_text(encoding='utf-8').splitlines())} calls", flush=True)
+    except LocalServerError as exc:
+        raise CommandError(str(exc)) from None
+
+
 def _record(args) -> int:
-    if args.only and args.only not in RECORDINGS:
-        raise CommandError(f"unknown recording {args.only!r}; known: {', '.join(RECORDINGS)}")
+    jobs = REAL_RECORDINGS if args.real else RECORDINGS
+    if args.only and args.only not in jobs:
+        raise CommandError(f"unknown recording {args.only!r}; known: {', '.join(jobs)}")
     RECORDED.mkdir(parents=True, exist_ok=True)
     manifest = _manifest() if (RECORDED / "MANIFEST.json").exists() else {}
-    fresh: dict[Path, Path] = {}  # final recording -> its new text, moved in only when every command succeeded
+    if not args.real:
+        _record_staged([(name, {"stub": stub}, argv, []) for name, (stub, argv) in RECORDINGS.items()
+                        if not args.only or name == args.only], manifest)
+        return 0
+    from llm_stub.local_server import LocalServer, LocalServerError
     try:
-        for name, (stub, argv) in RECORDINGS.items():
-            if args.only and name != args.only:
-                continue
+        with LocalServer() as server:
+            real = ["--llm", f"openai:{server.base_url}", "--model", server.name, "--llm-timeout", "900"]
+            _record_staged([(name, {"stub": None, "model": server.name}, argv, real)
+                            for name, argv in REAL_RECORDINGS.items() if not args.only or name == args.only], manifest)
+    except LocalServerError as exc:
+        raise CommandError(str(exc)) from None
+    return 0
+
+
+def _record_staged(jobs, manifest: dict) -> None:
+    """Run each (name, source, command, LLM flags) recording into a temporary file beside its final one; move
+    them all in, and rewrite the manifest, only when every command succeeded (Ctrl-C leaves all as they were)."""
+    fresh: dict[Path, Path] = {}  # final recording -> its new text
+    try:
+        for name, source, argv, llm_argv in jobs:
             path = RECORDED / f"{name}.jsonl"
             handle, temp = tempfile.mkstemp(dir=RECORDED, prefix=f".{path.name}.", suffix=".tmp")
             os.close(handle)
             fresh[path] = Path(temp)
-            status, out, err = _run([*argv, "--record", temp])
+            status, out, err = _run([*argv, *llm_argv, "--record", temp])
             if status != 0:
                 raise CommandError(f"{name}: the command failed: {err.strip()}")
-            manifest[name] = {"file": path.name, "stub": stub, "command": argv, "output_sha256": _digest(out)}
+            manifest[name] = {"file": path.name, **source, "command": argv, "output_sha256": _digest(out)}
             print(f"{name}: {len(Path(temp).read_text(encoding='utf-8').splitlines())} calls", flush=True)
         for path, temp in fresh.items():
             os.replace(temp, path)
@@ -115,10 +166,9 @@ def _record(args) -> int:
     finally:
         for temp in fresh.values():
             temp.unlink(missing_ok=True)
-    return 0
 
 
-MANIFEST_FIELDS = {"file": str, "stub": str, "command": list, "output_sha256": str}
+MANIFEST_FIELDS = {"file": str, "command": list, "output_sha256": str}
 
 
 def _manifest() -> dict:
@@ -136,6 +186,10 @@ def _manifest() -> dict:
         for field, kind in MANIFEST_FIELDS.items():
             if not isinstance(entry.get(field), kind):
                 raise CommandError(f"{path}: entry {name!r}: field {field!r} must be a {kind.__name__}")
+        if entry.get("stub") not in ("household", "tabletop") and not (entry.get("stub") is None
+                                                                       and isinstance(entry.get("model"), str)):
+            raise CommandError(f"{path}: entry {name!r}: field 'stub' must be 'household' or 'tabletop', or null "
+                               "with the real model's name in 'model'")
         if not all(isinstance(a, str) for a in entry["command"]):
             raise CommandError(f"{path}: entry {name!r}: field 'command' must be a list of strings")
         if Path(entry["file"]).name != entry["file"]:
@@ -171,6 +225,8 @@ def verify_recording(name: str, entry: dict) -> list[str]:
         problems.append(f"{path.name}: the replay failed: {err.strip().removeprefix('lhref: error: ')}")
     elif _digest(out) != entry["output_sha256"]:
         problems.append(f"{path.name}: the replayed output differs from the recorded run")
+    if entry.get("stub") is None:  # a real model's transcript (entry["model"]): no scripted LLM to compare with
+        return problems
     try:
         drift = stub_drift(load_records(path), _stub(entry["stub"]), path.name)
     except LLMError as exc:

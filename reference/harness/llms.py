@@ -35,6 +35,8 @@ def add_llm_arguments(parser) -> None:
                         help=f"environment variable holding the API key for --llm openai:... (default "
                              f"{DEFAULT_KEY_ENV}; unset means no key, as local servers need; a VAR given here "
                              "must be set); the key is sent only as the Authorization header, never printed")
+    parser.add_argument("--llm-timeout", type=float, default=120.0, metavar="SECONDS",
+                        help="seconds to wait for one answer from --llm openai:... (default 120)")
     parser.add_argument("--record", type=Path, metavar="FILE",
                         help="append every LLM call to FILE (JSON Lines, replayable with --llm replay:FILE); the "
                              "calls land in FILE only when the command succeeds (default: no recording)")
@@ -42,7 +44,8 @@ def add_llm_arguments(parser) -> None:
 
 def build_llm(args, scripted_factory) -> CheckedLLM:
     """The LLM of ``args`` (see `add_llm_arguments`), wrapped for recording and metering; LLMError on a bad spec."""
-    return make_llm(args.llm, args.model, args.record, scripted_factory, args.api_key_env)
+    return make_llm(args.llm, args.model, args.record, scripted_factory, args.api_key_env,
+                    getattr(args, "llm_timeout", 120.0))
 
 
 def openai_base_url(url: str) -> str:
@@ -55,7 +58,7 @@ def openai_base_url(url: str) -> str:
 
 
 def make_llm(spec: str, model: str | None, record, scripted_factory,
-             api_key_env: str | None = None) -> CheckedLLM:
+             api_key_env: str | None = None, timeout: float = 120.0) -> CheckedLLM:
     """``scripted`` | ``replay:FILE`` | ``openai:BASE_URL`` (needs ``model``), optionally recorded to ``record``."""
     openai = spec.startswith("openai:")
     if model and not openai:
@@ -74,7 +77,7 @@ def make_llm(spec: str, model: str | None, record, scripted_factory,
         if api_key_env is not None and api_key_env not in os.environ:
             raise LLMError(f"--api-key-env {api_key_env}: that environment variable is not set")
         llm = OpenAICompatLLM(openai_base_url(spec[len("openai:"):]), model, api_key_env=api_key_env or DEFAULT_KEY_ENV,
-                              sleep=_patient_sleep)
+                              sleep=_patient_sleep, timeout=timeout)
     else:
         raise LLMError(f"unknown --llm {spec!r}: expected scripted, replay:FILE or openai:BASE_URL")
     if record:
