@@ -168,7 +168,8 @@ def verify_recording(name: str, entry: dict) -> list[str]:
     path = RECORDED / entry["file"]
     status, out, err = _run([*entry["command"], "--llm", f"replay:{path}"])
     if status != 0:
-        problems.append(f"{path.name}: the replay failed: {err.strip().removeprefix('lhref: error: ')}")
+        reason = err.strip().removeprefix("lhref: error: ").removeprefix("the LLM failed: ")
+        problems.append(f"{path.name}: the replay failed: {reason}")
     elif _digest(out) != entry["output_sha256"]:
         problems.append(f"{path.name}: the replayed output differs from the recorded run")
     try:

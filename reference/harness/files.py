@@ -93,7 +93,7 @@ def loads_json(text: str, where: str, max_depth: int = MAX_JSON_DEPTH):
     except RecursionError:
         raise InputError(f"{where}: JSON nested deeper than {max_depth} levels") from None
     except json.JSONDecodeError as exc:
-        raise InputError(f"{where}: line {exc.lineno}: not JSON: {exc.msg} (column {exc.colno})") from None
+        raise InputError(f"{where}: not valid JSON: {exc.msg} at line {exc.lineno}, column {exc.colno}") from None
     except InputError as exc:
         raise InputError(f"{where}: {exc}") from None
     except ValueError as exc:  # the interpreter's own integer limit, should a value slip past parse_int
@@ -167,7 +167,11 @@ def check_output_dir(path, what: str = "output folder") -> Path:
     path = Path(path)
     if path.exists() and not path.is_dir():
         raise InputError(f"{path}: the {what} exists and is not a directory")
-    check_output_path(path / "x", what) if path.is_dir() else check_output_path(path, what)
+    if path.is_dir():  # its files are replaced one by one: it must be writable itself
+        if not os.access(path, os.W_OK):
+            raise InputError(f"{path}: the {what} is not writable")
+    else:  # it is built beside itself: its parent must exist and be writable
+        check_output_path(path, what)
     return path
 
 

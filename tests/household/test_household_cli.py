@@ -82,7 +82,7 @@ def test_exec_rejects_non_json_graph_and_missing_files(files, capsys, tmp_path):
     bad = tmp_path / "bad.json"
     bad.write_text("{nodes")
     status, _, err = _run(capsys, "household", "exec", "--graph", str(bad), "--script", script("[StandUp]\n"))
-    assert status == 2 and "not JSON" in err
+    assert status == 2 and "not valid JSON" in err and str(bad) in err
     status, _, err = _run(capsys, "household", "exec", "--graph", str(tmp_path / "none.json"), "--script", script("x"))
     assert status == 2 and err.count("\n") == 1
 
