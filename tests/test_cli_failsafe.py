@@ -345,3 +345,11 @@ def test_ctrl_c_while_waiting_for_a_silent_server_leaves_the_render_folder_as_it
         status, err, _ = interrupt(start(*argv, "--render", render, "--llm", url, "--model", "m"), after=3.0)
     assert status == 130 and err.strip().splitlines()[-1] == "lhref: interrupted" and "Traceback" not in err
     assert snapshot(tmp_path) == before and sorted(p.name for p in tmp_path.iterdir()) == ["render"]
+
+
+def test_a_replayed_recording_cannot_also_be_the_one_written(tmp_path):
+    recording = tmp_path / "r.jsonl"
+    recording.write_text("", encoding="utf-8")
+    one_error_line(lhref("dahlia", "--task", "A", "--llm", f"replay:{recording}", "--record", recording),
+                   "is the recording --llm replays")
+    assert recording.read_text(encoding="utf-8") == ""

@@ -58,6 +58,7 @@ def _episode(args) -> int:
     check_outputs(args)
     llm = build_llm(args, ScriptedHouseholdLLM)
     record, result = run_episode(*DEMO_TASK, seed=0, llm=llm)
+    llm.check()  # a failure the search absorbed is still a failure of the run, not a result
     summary = {"task": record["id"], "goal": record["goal_text"], **result.summary(),
                "llm_calls": llm.calls, "prompt_chars": llm.prompt_chars}
     story = account(result, record)

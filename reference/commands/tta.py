@@ -100,6 +100,7 @@ def _tta(args) -> int:
     metered = build_llm(args, ScriptedHouseholdLLM)
     llm = RecordingLLM(metered) if args.trace else metered
     record, result = run_episode(args.split, args.difficulty, args.task, args.seed, llm, args.embedding)
+    metered.check()  # a failure the search absorbed is still a failure of the run, not a result
     summary = {"task": record["id"], "goal": record["goal_text"], **result.summary(),
                "llm_calls": metered.calls, "prompt_chars": metered.prompt_chars}
     if args.trace:

@@ -62,6 +62,8 @@ def make_llm(spec: str, model: str | None, record, scripted_factory,
         raise LLMError(f"--model {model!r} applies only to --llm openai:...; --llm {spec} has no model to choose")
     if api_key_env is not None and not openai:
         raise LLMError(f"--api-key-env applies only to --llm openai:...; --llm {spec} needs no key")
+    if record and spec.startswith("replay:") and Path(spec[len("replay:"):]).resolve() == Path(record).resolve():
+        raise LLMError(f"--record {record} is the recording --llm replays; record into another file")
     if spec == "scripted":
         llm = scripted_factory()
     elif spec.startswith("replay:"):
