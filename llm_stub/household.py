@@ -13,75 +13,147 @@ the rates are part of its model card and never tuned to make a method win.
 from __future__ import annotations
 
 import random
+import re
+from dataclasses import dataclass
 
 from llm_stub import household_skills as skills
-from llm_stub.household_knowledge import OPENABLE, location_prior, parse_goal, rooms_of
+from llm_stub.household_knowledge import NEAR_TARGETS, OPENABLE, location_prior, parse_goal, rooms_of, siblings
 from llm_stub.household_text import block, history, observation, sections, subtask_parts
 from reference.llm import LLMRequest, LLMResponse
 from reference.rng import seeded_rng
 
-# ---- the error model (docs/llm-stub.md); rates are per goal clause, per plan or per sample ----
-P_FORGET_GOAL = 0.015  # a plan leaves out one goal clause (decomposition error); calibrated, was 0.05
-P_WRONG_OBJECT = 0.03  # a plan names another object of the same kind (grounding error)
+# ---- the error model (docs/llm-stub.md); rates are per goal clause, per plan or per line ----
+P_FORGET_GOAL = 0.0025  # a goal reading leaves out a clause (decomposition error); calibrated (v2)
+P_WRONG_OBJECT = 0.03  # a goal reading names another object of the same kind (grounding error)
+P_GENERAL_MISREAD = 0.10  # a clause in an unfamiliar phrasing is read with a wrong target (or relation)
 P_JUNK_LINE = 0.05  # a plan contains a line that is not a subtask
 P_ALTERNATIVE_ODD = 0.10  # an alternative location comes from a vague prior instead of commonsense
-P_SKIP_STEP = 0.08  # a proposed action skips its precondition (e.g. grab before walking there)
-P_WRONG_ID = 0.04  # a proposed action names the right class with a wrong instance id
-P_UNPARSEABLE = 0.04  # a proposal is prose instead of a script line
+P_SKIP_STEP = 0.08  # a walk line is dropped and the action after it written in its place (skipped precondition)
+P_WRONG_ID = 0.04  # a script line names the right class with a wrong instance id
+P_UNPARSEABLE = 0.04  # a script line comes out as prose
 P_FUTURE_OFF = 0.30  # a future sequence is one action too long or too short
 P_FUTURE_WILD = 0.05  # a future sequence has an arbitrary length (0-9)
 STEPS_PER_GOAL = 4  # its rough estimate of the actions one more goal clause takes
 EXPLORATION = 0.25  # at temperature T a proposal departs from the best action with probability EXPLORATION * T
-# horizon effect: the j-th clause or line of one answer errs at its rate x (1 + HORIZON_GROWTH * j); calibrated, was 0
-HORIZON_GROWTH = 3.0
-
-
-def horizon(j: int) -> float:
-    """The horizon factor of the j-th (0-based) clause or line the model writes in one answer."""
-    return 1.0 + HORIZON_GROWTH * j
+# horizon effect: the j-th clause of a goal reading, and a script line with j lines before it in the
+# episode's script (the prompt's "Actions so far" plus the lines already written in this answer),
+# err at the base rate x (1 + HORIZON_GROWTH * j); set by the calibration (docs/llm-stub.md)
+HORIZON_GROWTH = 0.2  # calibrated (v2)
+# how goal readings correlate: "independent" (each answer reads the goal afresh) or "episode" (one
+# reading per goal and episode seed, repeated in every answer of the episode)
+GOAL_CORRELATION = "independent"
+CORRELATIONS = ("independent", "episode")
 
 STYLE_WORDS = {"shortest": "direct", "careful": "thorough", "first looks": "search-first"}
+
+
+@dataclass(frozen=True)
+class Assumptions:
+    """The two assumptions of the error model that no paper fixes; benchmarks sweep them."""
+
+    goal_correlation: str = GOAL_CORRELATION
+    horizon_growth: float = HORIZON_GROWTH
+
+    def __post_init__(self) -> None:
+        if self.goal_correlation not in CORRELATIONS:
+            raise ValueError(f"goal_correlation must be one of {CORRELATIONS}, not {self.goal_correlation!r}")
+        if not self.horizon_growth >= 0:
+            raise ValueError("horizon_growth must be >= 0")
+
+    def horizon(self, j: int) -> float:
+        """The factor of the j-th (0-based) clause of a goal reading or line of a script."""
+        return 1.0 + self.horizon_growth * j
+
+
+@dataclass
+class Sample:
+    """One sample of one request: the prompt text, its random stream and what the reading depends on."""
+
+    text: str
+    rng: random.Random
+    temperature: float
+    seed: int
+    key: str
+    index: int
+    assumptions: Assumptions
+
+    def horizon(self, j: int) -> float:
+        return self.assumptions.horizon(j)
+
+    def read_goal(self, goal: str) -> list[dict]:
+        """The goal's clauses as the model reads them, with its decomposition errors (per clause j).
+
+        The same function for every prompt that makes it read a goal (TTA* plans, CoT plans,
+        ProgPrompt programs, whole-goal proposals and futures). Its random stream is the sample's
+        own (independent) or one per goal and episode seed (episode), by `Assumptions`.
+        """
+        if self.assumptions.goal_correlation == "episode":
+            rng = seeded_rng("household-llm-goal", goal, self.seed)
+        else:
+            rng = seeded_rng("household-llm-goal", self.key, self.index)
+        clauses = []
+        for j, clause in enumerate(parse_goal(goal)):
+            h = self.horizon(j)
+            if clause["relation"] is None or rng.random() < P_FORGET_GOAL * h:
+                continue
+            if clause["relation"] != "STATE" and rng.random() < P_WRONG_OBJECT * h:
+                clause = {**clause, "object": sibling_class(clause["object"], rng)}
+            if clause["general"] and rng.random() < P_GENERAL_MISREAD * h:
+                clause = misread(clause)
+            clauses.append(clause)
+        return clauses
+
+
+def misread(clause: dict) -> dict:
+    """An unfamiliar phrasing read wrongly: a similar target, or (with none) the other relation."""
+    near = NEAR_TARGETS.get(clause["target"])
+    if near:
+        return {**clause, "target": near}
+    if clause["relation"] == "STATE":
+        return {**clause, "state": "OFF"}
+    return {**clause, "relation": "ON" if clause["relation"] == "INSIDE" else "INSIDE"}
 
 
 class ScriptedHouseholdLLM:
     """Implements `reference.llm.LLM` for the household prompts."""
 
-    name = "scripted-household-v1"
+    name = "scripted-household-v2"
+
+    def __init__(self, goal_correlation: str = GOAL_CORRELATION, horizon_growth: float = HORIZON_GROWTH) -> None:
+        self.assumptions = Assumptions(goal_correlation, horizon_growth)
 
     def complete(self, request: LLMRequest) -> LLMResponse:
         text = "\n".join(m.content for m in request.messages if m.role == "user")
         key = request.key()
         answer = {"plan": self._plan, "alternatives": self._alternatives,
                   "propose_actions": self._propose, "future": self._future}.get(request.purpose)
-        if answer is None:  # the baseline prompts (CoT, ProgPrompt): llm_stub/household_baselines.py
+        if answer is None:  # the baseline prompts (CoT, ProgPrompt, LLM-MCTS): llm_stub/household_baselines.py
             from llm_stub.household_baselines import ANSWERS
 
             answer = ANSWERS.get(request.purpose)
         texts = []
         for i in range(request.n):
-            rng = seeded_rng("household-llm", key, i)
-            texts.append(answer(text, rng, request.temperature, request.seed) if answer else "I cannot help with that.")
+            sample = Sample(text, seeded_rng("household-llm", key, i), request.temperature, request.seed, key, i,
+                            self.assumptions)
+            texts.append(answer(sample) if answer else "I cannot help with that.")
         return LLMResponse(tuple(texts))
 
     # ------------------------------------------------------------------ plans
 
-    def _plan(self, text: str, rng: random.Random, temperature: float, seed: int) -> str:
-        info = sections(text)
-        style = next((s for word, s in STYLE_WORDS.items() if word in info.get("Style", "")), "direct")
-        obs = observation(block(text, "Observation"))
+    def _plan(self, s: Sample) -> str:
+        info = sections(s.text)
+        rng = s.rng
+        style = next((st for word, st in STYLE_WORDS.items() if word in info.get("Style", "")), "direct")
+        obs = observation(block(s.text, "Observation"))
         lines: list[str] = []
-        for j, clause in enumerate(parse_goal(info.get("Goal", ""))):
-            if clause["relation"] is None or rng.random() < P_FORGET_GOAL * horizon(j):
-                continue
+        for clause in s.read_goal(info.get("Goal", "")):
             if clause["relation"] == "STATE":
                 verb = "SwitchOn" if clause["state"] == "ON" else "SwitchOff"
                 lines += ([f"Navigate({rooms_of(clause['target'])[0]})"] if style == "thorough" else [])
                 lines.append(f"{verb}({clause['target']})")
                 continue
             obj, target = clause["object"], clause["target"]
-            if rng.random() < P_WRONG_OBJECT * horizon(j):
-                obj = _sibling_class(obj, rng)
-            where = _guess_location(obj, obs, rng, temperature)
+            where = _guess_location(obj, obs, rng, s.temperature)
             if style in ("thorough", "search-first"):
                 lines.append(f"Navigate({rooms_of(where)[0]})")
             lines.append(f"Acquire({obj}, {where})")
@@ -97,11 +169,12 @@ class ScriptedHouseholdLLM:
             lines.insert(rng.randrange(len(lines) + 1), "Then check that everything is in order.")
         return "\n".join(lines)
 
-    def _alternatives(self, text: str, rng: random.Random, temperature: float, seed: int) -> str:
-        info = sections(text)
+    def _alternatives(self, s: Sample) -> str:
+        info = sections(s.text)
+        rng = s.rng
         kind, args = subtask_parts(info.get("Subtask", ""))
-        rest = [l for l in block(text, "Rest of the plan").splitlines() if l.strip() and not l.startswith("(")]
-        count = int(next((w for w in text.split() if w.isdigit()), "2"))
+        rest = [l.strip() for l in block(s.text, "Rest of the plan").splitlines() if _SUBTASK_LINE.match(l.strip())]
+        count = int(next((w for w in s.text.split() if w.isdigit()), "2"))
         if kind != "Acquire" or not args:
             return ""
         obj, tried = args[0], args[1] if len(args) > 1 else None
@@ -111,7 +184,7 @@ class ScriptedHouseholdLLM:
             if rng.random() < P_ALTERNATIVE_ODD:
                 pick = rng.choice(["kitchen_counter", "kitchen_table", "sofa", "desk", "shelf", "nightstand"])
             else:
-                pick = _weighted(ranked, location_prior(obj), rng, temperature)
+                pick = _weighted(ranked, location_prior(obj), rng, s.temperature)
             if pick in ranked:
                 ranked.remove(pick)
             blocks.append("\n".join([f"Acquire({obj}, {pick})", *rest]))
@@ -119,51 +192,41 @@ class ScriptedHouseholdLLM:
 
     # ------------------------------------------------------------------ actions
 
-    def _current(self, info: dict, obs, hist, seed: int) -> tuple[str, list[str], int]:
-        """The subtask it works on: the prompt's, or for a whole goal (global search) the next clause.
-
-        Reading a whole goal it makes the same decomposition errors as when it writes a plan, at the
-        same rates; they are drawn once per goal and seed, so it misreads a goal the same way at every
-        step of one episode, as a plan carries its errors to the end.
-        """
+    def _current(self, s: Sample, info: dict, obs, hist) -> tuple[str, list[str], int]:
+        """The subtask it works on: the prompt's, or for a whole goal (global search) the next clause."""
         subtask = info.get("Subtask", "")
         if "(" in subtask:
             kind, args = subtask_parts(subtask)
             return kind, args, 0
-        rng = seeded_rng("household-llm-goal", subtask, seed)
-        clauses = []
-        for j, clause in enumerate(parse_goal(subtask)):
-            if clause["relation"] is None or rng.random() < P_FORGET_GOAL * horizon(j):
-                continue
-            if clause["relation"] != "STATE" and rng.random() < P_WRONG_OBJECT * horizon(j):
-                clause = {**clause, "object": _sibling_class(clause["object"], rng)}
-            clauses.append(clause)
-        step = skills.goal_step(clauses, obs, hist)
+        step = skills.goal_step(s.read_goal(subtask), obs, hist)
         return step if step else ("", [], 0)
 
-    def _propose(self, text: str, rng: random.Random, temperature: float, seed: int) -> str:
-        info = sections(text)
-        obs, hist = observation(block(text, "Observation")), history(text)
-        kind, args, _ = self._current(info, obs, hist, seed)
+    def _propose(self, s: Sample) -> str:
+        info = sections(s.text)
+        rng = s.rng
+        obs, hist = observation(block(s.text, "Observation")), history(s.text)
+        kind, args, _ = self._current(s, info, obs, hist)
         ranked = skills.next_actions(kind, args, obs, hist)
-        if not ranked or rng.random() < P_UNPARSEABLE:
+        h = s.horizon(len(hist))  # this line has len(hist) lines before it in the episode's script
+        if not ranked or rng.random() < P_UNPARSEABLE * h:
             return f"I would look around the {obs.room[0] if obs.room else 'house'} first."
         choice = ranked[0]
-        if len(ranked) > 1 and rng.random() < EXPLORATION * temperature:
+        if len(ranked) > 1 and rng.random() < EXPLORATION * s.temperature:
             others = ranked[1:]  # the second-best is likelier than the fifth
             choice = rng.choices(others, weights=[1.0 / (rank + 1) for rank in range(len(others))])[0]
-        roll = rng.random()
-        if roll < P_SKIP_STEP and choice.startswith("[Walk]"):
-            skipped = _after_walk(kind, args, obs, hist, choice)
-            choice = skipped or choice
-        elif roll < P_SKIP_STEP + P_WRONG_ID:
-            choice = _wrong_id(choice, rng)
+        roll = rng.random()  # one roll, two disjoint intervals: P(skip) and P(wrong id) are exactly the card's
+        if roll < P_SKIP_STEP * h:
+            if choice.startswith("[Walk]"):
+                choice = _after_walk(kind, args, obs, hist, choice) or choice
+        elif roll < (P_SKIP_STEP + P_WRONG_ID) * h:
+            choice = wrong_id(choice, rng)
         return choice
 
-    def _future(self, text: str, rng: random.Random, temperature: float, seed: int) -> str:
-        info = sections(text)
-        obs = observation(block(text, "Observation"))
-        kind, args, later = self._current(info, obs, history(text), seed)
+    def _future(self, s: Sample) -> str:
+        info = sections(s.text)
+        rng = s.rng
+        obs = observation(block(s.text, "Observation"))
+        kind, args, later = self._current(s, info, obs, history(s.text))
         steps = skills.remaining_steps(kind, args, obs, info.get("Next action", "")) + STEPS_PER_GOAL * later
         roll = rng.random()
         if roll < P_FUTURE_WILD:
@@ -173,6 +236,9 @@ class ScriptedHouseholdLLM:
         if steps == 0:
             return "DONE"
         return "\n".join(f"[Walk] <{args[-1] if args else 'room'}> ({i})" for i in range(steps))
+
+
+_SUBTASK_LINE = re.compile(r"^[A-Z][A-Za-z]*\(.*\)$")
 
 
 def _guess_location(obj: str, obs, rng: random.Random, temperature: float) -> str:
@@ -192,11 +258,9 @@ def _weighted(candidates: list[str], prior, rng: random.Random, temperature: flo
     return rng.choices(candidates, weights=sharpened)[0]
 
 
-def _sibling_class(obj: str, rng: random.Random) -> str:
-    from worlds.household.catalog import BASE_OBJECTS
-
-    kind = BASE_OBJECTS.get(obj, ("",))[0]
-    others = sorted(c for c, (k, _) in BASE_OBJECTS.items() if k == kind and c != obj)
+def sibling_class(obj: str, rng: random.Random) -> str:
+    """Another class it knows of the same kind (any class it knows when it cannot tell the kind)."""
+    others = siblings(obj)
     return rng.choice(others) if others else obj
 
 
@@ -210,7 +274,7 @@ def _after_walk(kind, args, obs, hist, walk: str) -> str | None:
     return following[0] if following and not following[0].startswith("[Walk]") else None
 
 
-def _wrong_id(action: str, rng: random.Random) -> str:
+def wrong_id(action: str, rng: random.Random) -> str:
     head, sep, tail = action.rpartition("(")
     if not sep:
         return action

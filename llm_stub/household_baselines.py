@@ -5,13 +5,14 @@ program) and ``program_replan`` (the program rewritten from a failure point for 
 prompt lists). The answers come from the same knowledge, skill model and error model as the TTA*
 prompts (llm_stub/household.py), at the same rates:
 
-- the goal is read into clauses with `P_FORGET_GOAL` / `P_WRONG_OBJECT` per clause, whenever the
-  prompt makes the model decompose the goal (a ProgPrompt replan is handed its parts instead);
+- the goal is read into clauses by `Sample.read_goal` (the one goal reading of every prompt),
+  whenever the prompt makes the model decompose the goal (a ProgPrompt replan is handed its parts);
 - each script line it writes is the skill model's best next action (`household_skills`) on the
   observation as it imagines it after the lines before; a line skips its walk (`P_SKIP_STEP`),
   names a wrong id (`P_WRONG_ID`) or comes out as prose (`P_UNPARSEABLE`) at the per-sample rates
-  of ``propose_actions``, scaled by the horizon factor ``1 + HORIZON_GROWTH * j`` for the j-th line
-  of the text (the same factor the TTA* prompts use, docs/llm-stub.md);
+  of ``propose_actions``, scaled by the horizon factor ``1 + HORIZON_GROWTH * j`` of a line with j
+  lines before it in the episode's script: the prompt's history plus the lines already written
+  (the same factor every prompt uses, docs/llm-stub.md);
 - it cannot write ids of objects it has not seen: a plan stops with CONTINUE where grounding ends
   (after walking into a room, after opening a container to look inside).
 """
@@ -24,23 +25,11 @@ import re
 
 from llm_stub import household as base
 from llm_stub import household_skills as skills
-from llm_stub.household_knowledge import parse_goal
+from llm_stub.household_knowledge import FURNITURE_ROOMS, OPENABLE, location_prior, put_verb, rooms_of
 from llm_stub.household_text import block, history, observation, sections
 
 MAX_LINES = 40  # it writes no longer plan than this in one answer
 _PART = re.compile(r"^#\s*(?:put (\w+) (in|on) (\w+)|switch on (\w+))\s*$")
-
-
-def decompose(goal: str, rng: random.Random) -> list[dict]:
-    """The goal's clauses as the model reads them, with its decomposition errors (per clause)."""
-    clauses = []
-    for j, clause in enumerate(parse_goal(goal)):
-        if clause["relation"] is None or rng.random() < base.P_FORGET_GOAL * base.horizon(j):
-            continue
-        if clause["relation"] != "STATE" and rng.random() < base.P_WRONG_OBJECT * base.horizon(j):
-            clause = {**clause, "object": base._sibling_class(clause["object"], rng)}
-        clauses.append(clause)
-    return clauses
 
 
 def part_comment(clause: dict) -> str:
@@ -106,23 +95,25 @@ def _grounding_ends(action: str, kind: str, sim) -> bool:
     return False
 
 
-def with_errors(lines: list[tuple[int, str]], rng: random.Random) -> list[tuple[int, str, bool]]:
-    """The per-line errors of `propose_actions`, at its rates times the horizon factor of line j.
+def with_errors(lines: list[tuple[int, str]], sample, start: int) -> list[tuple[int, str, bool]]:
+    """The per-line errors of `propose_actions`, at its rates times the horizon factor of each line.
 
+    A line has ``start`` (the prompt's history) plus its position in the answer lines before it.
     Returns (clause index, line, is_prose); a skipped walk is dropped from the list.
     """
-    out = []
+    rng, out = sample.rng, []
     for j, (index, line) in enumerate(lines):
-        h = base.horizon(j)
+        h = sample.horizon(start + j)
         if rng.random() < base.P_UNPARSEABLE * h:
             out.append((index, f"Then I would deal with the {line.split('<')[1].split('>')[0]}.", True))
             continue
         roll = rng.random()
         following = lines[j + 1][1] if j + 1 < len(lines) else ""
-        if roll < base.P_SKIP_STEP * h and _walk_before(line, following):
-            continue  # the precondition is skipped: the next action comes without its walk
-        if base.P_SKIP_STEP * h <= roll < (base.P_SKIP_STEP + base.P_WRONG_ID) * h:
-            line = base._wrong_id(line, rng)
+        if roll < base.P_SKIP_STEP * h:
+            if _walk_before(line, following):
+                continue  # the precondition is skipped: the next action comes without its walk
+        elif roll < (base.P_SKIP_STEP + base.P_WRONG_ID) * h:
+            line = base.wrong_id(line, rng)
         out.append((index, line, False))
     return out
 
@@ -137,20 +128,21 @@ def _ids(line: str) -> list[str]:
     return re.findall(r"<[^<>]+> \(\d+\)", line)
 
 
-def cot_plan(text: str, rng: random.Random, temperature: float, seed: int) -> str:
+def cot_plan(sample) -> str:
+    text = sample.text
     info = sections(text)
     obs, hist = observation(block(text, "Observation")), history(text)
-    clauses = decompose(info.get("Goal", ""), rng)
+    clauses = sample.read_goal(info.get("Goal", ""))
     lines, more = ground(clauses, obs, hist)
-    written = with_errors(lines, rng)
+    written = with_errors(lines, sample, len(hist))
     parts = "; ".join(part_comment(c)[2:] for c in clauses) or "nothing"
     out = [f"Let's think step by step. The goal needs: {parts}.", "Plan:"] + [l for _, l, _ in written]
     return "\n".join(out + (["CONTINUE"] if more else []))
 
 
-def _program(clauses: list[dict], obs, hist: list[str], rng: random.Random) -> str:
+def _program(clauses: list[dict], obs, hist: list[str], sample) -> str:
     lines, more = ground(clauses, obs, hist)
-    written = with_errors(lines, rng)
+    written = with_errors(lines, sample, len(hist))
     out, shown = [], set()
     for index, line, prose in written:
         if index not in shown:
@@ -169,14 +161,50 @@ def _program(clauses: list[dict], obs, hist: list[str], rng: random.Random) -> s
     return "\n".join(out)
 
 
-def program(text: str, rng: random.Random, temperature: float, seed: int) -> str:
+def program(sample) -> str:
+    text = sample.text
     info = sections(text)
-    return _program(decompose(info.get("Goal", ""), rng), observation(block(text, "Observation")), history(text), rng)
+    return _program(sample.read_goal(info.get("Goal", "")), observation(block(text, "Observation")), history(text),
+                    sample)
 
 
-def program_replan(text: str, rng: random.Random, temperature: float, seed: int) -> str:
+def program_replan(sample) -> str:
+    text = sample.text
     clauses = read_parts(block(text, "Remaining program").splitlines())
-    return _program(clauses, observation(block(text, "Observation")), history(text), rng)
+    return _program(clauses, observation(block(text, "Observation")), history(text), sample)
 
 
 ANSWERS = {"cot_plan": cot_plan, "program": program, "program_replan": program_replan}
+
+
+# ---- LLM-MCTS's world-model prompts (reference/baselines/llm_mcts_prompts.py) ----
+
+def goal_conditions(sample) -> str:
+    """The goal as conditions, read as every other prompt reads it (`Sample.read_goal`)."""
+    out = []
+    for clause in sample.read_goal(sections(sample.text).get("Goal", "")):
+        if clause["relation"] == "STATE":
+            out.append(f"STATE({clause['target']}, {clause['state']})")
+        else:
+            out.append(f"{clause['relation']}({clause['object']}, {clause['target']})")
+    return "\n".join(out)
+
+
+def object_locations(sample) -> str:
+    """Its commonsense belief: an object's places from its prior, a piece of furniture's usual rooms."""
+    line = next((l for l in sample.text.splitlines() if l.startswith("Not seen yet: ")), "")
+    wanted = [w.strip() for w in line[len("Not seen yet: "):].split(",") if w.strip()]
+    out, opens = [], []
+    for cls in wanted:
+        if cls in FURNITURE_ROOMS:
+            rooms = rooms_of(cls)
+            out.append(f"{cls}: " + ", ".join(f"in {r} {len(rooms) - i}" for i, r in enumerate(rooms)))
+            if cls in OPENABLE:
+                opens.append(cls)
+        else:
+            out.append(f"{cls}: " + ", ".join(f"{'on' if put_verb(p) == 'PutBack' else 'inside'} {p} {w}"
+                                              for p, w in location_prior(cls)))
+    return "\n".join(out + [f"opens: {', '.join(opens)}"])
+
+
+ANSWERS.update({"goal_conditions": goal_conditions, "object_locations": object_locations})

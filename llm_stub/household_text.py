@@ -65,8 +65,8 @@ def block(text: str, label: str) -> str:
 
 
 def history(text: str) -> list[str]:
-    lines = [line.strip() for line in block(text, "Actions so far").splitlines() if line.strip()]
-    return [] if lines == ["(none)"] else lines
+    """The script lines of ``Actions so far:`` (the instruction after the block is not one of them)."""
+    return [line.strip() for line in block(text, "Actions so far").splitlines() if line.strip().startswith("[")]
 
 
 def observation(text: str) -> Observation:

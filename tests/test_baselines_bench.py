@@ -24,8 +24,7 @@ def test_workers_1_and_2_agree(capsys):
 def test_every_method_stays_within_a_small_budget(method):
     budget = Budget(llm_calls=12, actions=6, expansions=4)
     out = run_episode(method, household.task("base", "hard", 0), 0, budget)
-    assert out["llm_calls"] <= budget.llm_calls and out["tried"] <= budget.actions
-    assert out["expansions"] <= budget.expansions
+    assert out["llm_calls"] <= budget.llm_calls and out["attempts"] <= budget.actions
 
 
 @pytest.mark.parametrize("argv", [["table1", "--seeds", "0"], ["table2", "--limit", "0"],

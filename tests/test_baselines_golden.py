@@ -9,7 +9,7 @@ import pytest
 from reference import golden
 
 GOLDEN = Path(__file__).resolve().parent.parent / "fixtures" / "golden"
-SUITES = ["baselines.cot", "baselines.progprompt", "baselines.llm_mcts"]
+SUITES = ["baselines.cot", "baselines.progprompt", "baselines.llm_mcts_oracle"]
 
 
 @pytest.mark.parametrize("name", SUITES)

@@ -6,11 +6,17 @@ from llm_stub.household import ScriptedHouseholdLLM
 from reference.baselines.cot import run_cot
 from reference.baselines.episode import Budget
 from reference.baselines.llm_mcts import run_llm_mcts
+from reference.baselines.llm_mcts_oracle import run_llm_mcts_oracle
+from reference.harness.belief_world import BeliefSimulator
 from reference.baselines.progprompt import close_to, run_progprompt
 from reference.harness import household
 from reference.parsing import parse_script_plan
 
-RUNS = {"cot": run_cot, "progprompt": run_progprompt, "llm_mcts": run_llm_mcts}
+def _belief_mcts(*args, **kwargs):
+    return run_llm_mcts(*args, simulator=BeliefSimulator(), **kwargs)
+
+
+RUNS = {"cot": run_cot, "progprompt": run_progprompt, "llm_mcts": _belief_mcts, "llm_mcts_oracle": run_llm_mcts_oracle}
 TASKS = [("base", "simple", 0), ("base", "hard", 1), ("novel_object", "simple", 2), ("novel_composition", "hard", 0)]
 
 
@@ -48,7 +54,7 @@ def test_the_same_episode_twice_is_identical(method):
 
 def test_the_baselines_solve_most_simple_base_tasks():
     solved = sum(_episode(m, "base", "simple", i)["success"] for m in RUNS for i in range(10))
-    assert solved >= 20  # 30 episodes; the calibrated CoT alone solves about 85% of them
+    assert solved >= 24  # 40 episodes; the calibrated CoT alone solves about 87% of them
 
 
 def test_cot_replans_after_a_failure_with_the_failure_in_the_prompt():

@@ -3,8 +3,9 @@
     "For all baselines, we use their recommended configurations." (TTA* Sec. IV-B)
 
 The papers give no budgets; ours are one set for every method, so no method wins by spending
-more: LLM calls, actions tried in the world, and search expansions (LLM proposal requests of a
-search method), per task.
+more: LLM requests, world attempts of every kind, per task, charged by the harness's meter
+(`reference.harness.metering`) to the same counters for every method. The expansion cap is kept
+for the baselines' own loops but set so that it never binds before the call budget.
 """
 
 from __future__ import annotations
@@ -14,9 +15,9 @@ from typing import Any
 
 from reference import metrics
 
-MAX_LLM_CALLS = 400  # per task; TTA* on a four-goal task spends about 200
-MAX_ACTIONS = 150  # actions tried in the world (Exec's denominator), per task
-MAX_EXPANSIONS = 120  # search expansions per task (TTA*: 8 per subtask search)
+MAX_LLM_CALLS = 400  # LLM requests per task, whatever they ask for; TTA* on a four-goal task spends about 200
+MAX_ACTIONS = 400  # world attempts per task of any kind: real, on snapshots, on belief worlds
+MAX_EXPANSIONS = 400  # search expansions per task: never binding before the LLM-call budget
 
 
 @dataclass(frozen=True)

@@ -15,11 +15,11 @@ from pathlib import Path
 
 from reference import metrics
 
-TABLE1_METHODS = ("tta", "cot", "progprompt", "llm_mcts")
+TABLE1_METHODS = ("tta", "cot", "progprompt", "llm_mcts", "llm_mcts_oracle")
 TABLE1_SPLITS = (("base", "simple"), ("base", "hard"), ("novel_scene", "simple"), ("novel_scene", "hard"),
                  ("novel_object", "simple"), ("novel_object", "hard"), ("novel_task", "simple"),
                  ("novel_task", "hard"), ("novel_composition", "hard"))
-TABLE2_METHODS = ("tta", "global_astar", "max", "freq", "g_only", "h_only")
+TABLE2_METHODS = ("tta", "global_astar", "global_astar_oracle", "max", "freq", "g_only", "h_only")
 SCALING_METHODS = ("tta", "cot", "progprompt", "llm_mcts", "global_astar")
 
 
@@ -77,18 +77,25 @@ def _check(args) -> None:
 
 
 def _job(job: tuple, llm_spec: tuple | None = None) -> dict:
+    """(method, split, difficulty, index, seed[, LLM-call budget, goal correlation, horizon growth])."""
+    from functools import partial
+
     from llm_stub.household import ScriptedHouseholdLLM
+    from reference.baselines.episode import Budget
     from reference.harness import household
-    from reference.harness.bench_runner import run_episode
+    from reference.harness.bench_runner import BUDGET, run_episode
     from reference.harness.llms import make_llm
 
-    method, split, difficulty, index, seed = job
-    factory = None
+    method, split, difficulty, index, seed, *extra = job
+    budget = BUDGET if not extra or extra[0] is None else Budget(llm_calls=extra[0], actions=BUDGET.actions,
+                                                                  expansions=BUDGET.expansions)
+    stub = ScriptedHouseholdLLM if len(extra) < 3 else partial(ScriptedHouseholdLLM, extra[1], extra[2])
+    factory = stub
     if llm_spec is not None:  # (--llm, --model, --record, --api-key-env)
         spec, model, record, key_env = llm_spec
-        factory = lambda: make_llm(spec, model, record, ScriptedHouseholdLLM, key_env)  # noqa: E731
+        factory = lambda: make_llm(spec, model, record, stub, key_env)  # noqa: E731
     start = time.perf_counter()
-    out = run_episode(method, household.task(split, difficulty, index), seed, llm_factory=factory)
+    out = run_episode(method, household.task(split, difficulty, index), seed, budget, llm_factory=factory)
     return {**out, "wall_s": time.perf_counter() - start}
 
 
@@ -142,7 +149,8 @@ def rows(jobs: list[tuple], results: list[dict], seeds: int) -> list[dict]:
         for name, key in (("sr", "success"), ("gcr", "gcr"), ("exec", "exec")):
             per_seed = [100.0 * metrics.mean([float(r[key]) for s, r in items if s == seed]) for seed in range(seeds)]
             row[name], row[name + "_std"] = round(metrics.mean(per_seed), 2), round(metrics.std(per_seed), 2)
-        for key in ("llm_calls", "prompt_chars", "expansions", "tried"):
+        for key in ("llm_calls", "samples", "prompt_chars", "expansions", "tried", "snapshot_tried",
+                    "simulated_tried", "attempts"):
             row[key] = round(metrics.mean([float(r[key]) for _, r in items]), 2)
         row["wall_s"] = round(metrics.mean([r["wall_s"] for _, r in items]), 4)
         out.append(row)
@@ -153,11 +161,13 @@ def _print(table: list[dict], as_json: bool, extra: dict | None = None) -> None:
     if as_json:
         print(json.dumps({"rows": table, **(extra or {})}, sort_keys=True))
         return
-    print(f"{'method':13} {'split':18} {'diff':8} {'SR':>14} {'GCR':>14} {'Exec':>14} {'calls':>7} {'chars':>9} {'exp':>6}")
+    print(f"{'method':19} {'split':18} {'diff':8} {'SR':>14} {'GCR':>14} {'Exec':>14} {'calls':>7} {'samples':>8} "
+          f"{'real':>6} {'snap':>6} {'sim':>6}")
     for r in table:
         cell = lambda k: f"{r[k]:6.2f} ±{r[k + '_std']:5.2f}"  # noqa: E731
-        print(f"{r['method']:13} {r['split']:18} {r['difficulty']:8} {cell('sr'):>14} {cell('gcr'):>14} "
-              f"{cell('exec'):>14} {r['llm_calls']:7.1f} {r['prompt_chars']:9.0f} {r['expansions']:6.1f}")
+        print(f"{r['method']:19} {r['split']:18} {r['difficulty']:8} {cell('sr'):>14} {cell('gcr'):>14} "
+              f"{cell('exec'):>14} {r['llm_calls']:7.1f} {r['samples']:8.1f} {r['tried']:6.1f} "
+              f"{r['snapshot_tried']:6.1f} {r['simulated_tried']:6.1f}")
 
 
 def _run(args, methods, splits) -> list[dict]:

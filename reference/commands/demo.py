@@ -20,7 +20,7 @@ from reference.tree_format import node_ids, render_ascii, render_dot, tree_to_js
 
 # A hard Base task on which the scripted LLM's first guess of where the plate is fails and the tree
 # recovers through an alternative branch (tests/test_cli.py checks that this still holds).
-DEMO_TASK = ("base", "hard", 40)
+DEMO_TASK = ("base", "hard", 16)
 
 
 def register(sub) -> None:

@@ -14,6 +14,7 @@ from reference.embedding import HashGramEmbedder
 from reference.expert import ExpertIndex, ExpertSegment
 from worlds.household.errors import HouseholdError
 from worlds.household.fixtures import known_split, load_expert, load_tasks
+from worlds.household.subtasks import parse_subtask
 from worlds.household.tasks import task_world
 
 
@@ -35,15 +36,49 @@ class AgentWorld:
         return self.world.attempt(state, action)
 
     def subtask_done(self, state, subtask: str) -> bool:
+        """TTA*'s termination condition of ``subtask``, evaluated on what the agent observes in ``state``."""
         try:
-            return self.world.subtask_done(state, subtask)
+            parsed = parse_subtask(subtask)
         except HouseholdError as exc:
             raise ValueError(str(exc)) from None
+        return observed_subtask_done(self.world.observe(state).data, parsed)
 
     def goal_status(self, state) -> tuple[int, int]:
         status = self.world.goal_status(state)
         satisfied = sum(min(s, r) for s, r in zip(status.satisfied, status.required))
         return satisfied, sum(status.required)
+
+
+def _matches(ref, item: dict) -> bool:
+    return item["class_name"] == ref.class_name and (ref.node_id is None or item["id"] == ref.node_id)
+
+
+def observed_subtask_done(obs: dict, subtask) -> bool:
+    """The termination conditions of `worlds.household.subtasks.subtask_done`, read from the partial
+    observation only (TTA* Sec. III-A: "checked against the current environment state"; here, the
+    state as the agent observes it):
+    - Navigate(room): the observed room is it; Navigate(object): the agent is close to one it sees.
+    - Acquire(obj[, loc]): it holds one.
+    - Place(obj, target): it sees one, not held, on or inside a target it sees.
+    - Open/Close/SwitchOn/SwitchOff(obj): one it is close to shows OPEN / CLOSED / ON / OFF.
+    """
+    kind, args = subtask.kind, subtask.args
+    visible = obs["visible"]
+    close = set(obs["close"])
+    if kind == "Navigate":
+        room = obs["room"]
+        if room is not None and _matches(args[0], room):
+            return True
+        return any(_matches(args[0], v) and v["id"] in close for v in visible) or \
+            any(_matches(args[0], h) for h in obs["holding"])
+    if kind == "Acquire":
+        return any(_matches(args[0], h) for h in obs["holding"])
+    if kind == "Place":
+        targets = {v["id"] for v in visible if _matches(args[1], v)}
+        return any(_matches(args[0], v) and any(rel in ("ON", "INSIDE") and other in targets
+                                                for rel, other in v["placement"]) for v in visible)
+    wanted = {"Open": "OPEN", "Close": "CLOSED", "SwitchOn": "ON", "SwitchOff": "OFF"}[kind]
+    return any(_matches(args[0], v) and wanted in v["states"] and v["id"] in close for v in visible)
 
 
 class TaskError(ValueError):

@@ -1,4 +1,4 @@
-"""Golden suites baselines.cot, baselines.progprompt, baselines.llm_mcts: whole baseline episodes (TTA* Sec. IV-B).
+"""Golden suites baselines.cot, baselines.progprompt, baselines.llm_mcts_oracle: whole baseline episodes (TTA* Sec. IV-B).
 
 Each input carries the goal, the seed, the method's configuration, the per-task budget, and the
 LLM and world transcripts (`reference.harness.transcripts`) recorded from the household world
@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from reference.baselines.cot import CoTConfig, run_cot
 from reference.baselines.episode import Budget
-from reference.baselines.llm_mcts import MCTSConfig, run_llm_mcts
+from reference.baselines.llm_mcts_oracle import MCTSConfig, run_llm_mcts_oracle
 from reference.baselines.progprompt import ProgPromptConfig, run_progprompt
 from reference.golden import Case, Suite
 from reference.harness.transcripts import TranscriptError, TranscriptWorld, transcript_llm
@@ -22,7 +22,7 @@ METHODS = {
                                  "When execution fails, CoT regenerates the full plan")),
     "progprompt": (run_progprompt, ProgPromptConfig, ("Singh et al. 2023; TTA* Sec. IV-B",
                                                       "ProgPrompt replans from the failure point.")),
-    "llm_mcts": (run_llm_mcts, MCTSConfig, ("Zhao et al. 2023; TTA* Sec. IV-B",
+    "llm_mcts_oracle": (run_llm_mcts_oracle, MCTSConfig, ("Zhao et al. 2023; TTA* Sec. IV-B",
                                             "LLM-MCTS, a tree-search-based method, also performs holistic replanning.")),
 }
 EXPECTED = ("success", "gcr", "exec", "actions", "tried", "valid", "llm_calls", "expansions", "reason", "trace",

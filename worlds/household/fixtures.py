@@ -13,7 +13,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from .generate import rng_for
+from .generate import FIXTURE_VERSION, rng_for
 from .observation import observe_partial, render_text
 from .oracle import solve
 from .splits import ALL_SPLITS, SEED, SPLITS_BY_NAME, TRAINING_SPLIT, generate_all
@@ -60,7 +60,7 @@ def expert_tasks(training: list[dict], seed=SEED) -> list[dict]:
 def render_all(seed=SEED) -> dict[str, str]:
     """Every fixture file's text, keyed by its path relative to fixtures/."""
     generated = generate_all(seed)
-    files = {}
+    files = {"tasks/VERSION": f"{FIXTURE_VERSION}\n"}
     for (split, difficulty), tasks in generated.items():
         files[f"tasks/{split}-{difficulty}.jsonl"] = "".join(dumps(t) + "\n" for t in tasks)
     training = [t for d, _ in TRAINING_SPLIT.sizes for t in generated[("training", d)]]

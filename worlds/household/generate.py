@@ -7,7 +7,10 @@ over data is always in a fixed (declared or sorted) order.
 A task record is compact JSON: the apartment name, the object placements, the furniture that
 starts open, the start room, and the goal. `build_scene(task)` rebuilds the full VirtualHome
 scene graph from it, deterministically (ids: character 1, rooms from 2, furniture from 10,
-objects from 100 in record order).
+objects from 100 in record order). The record order of the objects is a seeded shuffle of goal
+objects and distractors together (its own stream, `ids:<task id>`), so an object's id says nothing
+about whether the goal names it (`FIXTURE_VERSION` 2; in version 1 the goal objects came first, in
+goal order, and held ids 100, 101, ...).
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ FIRST_ROOM_ID = 2
 FIRST_FURNITURE_ID = 10
 FIRST_OBJECT_ID = 100
 OPEN_PROBABILITY = 0.1  # a container left open now and then
+FIXTURE_VERSION = 2  # of the stored task records (fixtures/tasks/VERSION); 2: object ids shuffled
 
 
 def stable_seed(*parts) -> int:
@@ -158,6 +162,7 @@ def make_task(task_id: str, seed, apartments: tuple, objects: tuple, families: t
         avoid = [fid for fid, c, _ in furniture if goal is not None and c == goal["target"]]
         relation, dest = place_object(rng, obj, furniture, avoid)
         placements.append([obj, relation, dest])
+    rng_for(seed, f"ids:{task_id}").shuffle(placements)  # ids independent of the goal (and of its order)
     opened = [fid for fid, c, _ in furniture if "CAN_OPEN" in FURNITURE[c][0] and rng.random() < OPEN_PROBABILITY]
     start_room = rng.choice([name for _, name in room_ids(apartment)])
     return {"id": task_id, "apartment": apartment, "start_room": start_room, "objects": placements,
