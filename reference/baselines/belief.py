@@ -210,11 +210,17 @@ def sample_world(memory: Memory, belief: Belief, conditions: list[Condition], rn
     next_id = [VIRTUAL_ID]
     imagined: dict[str, int] = {}
 
-    def furniture(cls: str) -> int | None:
-        """A node of furniture class ``cls``: a seen one, one imagined already, or a new one in an unseen room."""
+    def hiding(i: int) -> bool:
+        """A seen place that could still hide something: closed and never seen open."""
+        return "CLOSED" in memory.items[i].states and i not in memory.looked_in
+
+    def furniture(cls: str, to_hide: bool = False) -> int | None:
+        """A node of furniture class ``cls``: a seen one (that could hide an object, if ``to_hide``),
+        one imagined already, or a new one in an unseen room."""
         seen = sorted(i for i, item in memory.items.items() if item.cls == cls)
         if seen:
-            return rng.choice(seen)
+            usable = [i for i in seen if hiding(i)] if to_hide else seen
+            return rng.choice(usable) if usable else None
         if cls in imagined:
             return imagined[cls]
         choices = [(p, w) for rel, p, w in belief.get(cls, []) if rel == "ROOM" and memory.rooms.get(p) in unseen_rooms]
@@ -242,13 +248,13 @@ def sample_world(memory: Memory, belief: Belief, conditions: list[Condition], rn
             if relation == "ROOM" or (relation == c.relation and place == c.target):
                 continue  # an instruction to put it there presupposes that it is not there yet
             seen = [i for i, item in memory.items.items() if item.cls == place]
-            if seen and all(i in memory.looked_in or "CLOSED" not in memory.items[i].states for i in seen):
+            if seen and not any(hiding(i) for i in seen):
                 continue  # every such place it has seen, and looked at: the object is not there
             places.append((relation, place, weight))
         if not places:
             continue
         relation, place, _ = places[rng.choices(range(len(places)), weights=[w for *_, w in places])[0]]
-        where = furniture(place)
+        where = furniture(place, to_hide=True)
         if where is None:
             continue
         ident = next_id[0]

@@ -17,7 +17,8 @@ One episode, as Zhao et al. built it:
    its sampled world (simulated attempts); a node not yet expanded asks the LLM for k actions on the
    sampled world's observation (`propose_actions` with the whole goal, P = share of samples). The
    value of a node is the share of the agent's goal conditions its sampled state satisfies.
-3. The most visited root action is the only one sent to the real world; what the agent then
+3. The most visited root action among those executable in some sampled world is the only one sent to
+   the real world (an action the real world refused is not chosen again from the same observation); what the agent then
    observes updates its memory. The tree is not kept: its deeper nodes were expanded on imagined
    things (ids of furniture it has not seen), which the real world would refuse. The episode ends when its memory shows every condition it read
    (its own judgement that it is done), or on a budget.
@@ -63,6 +64,8 @@ class MCTSConfig:
 class TreeNode:
     priors: dict[str, float] = field(default_factory=dict)
     children: dict[str, "TreeNode"] = field(default_factory=dict)
+    worked: dict[str, int] = field(default_factory=dict)  # simulations in which the action was executable
+    refused: dict[str, int] = field(default_factory=dict)  # simulations in which it was not
     visits: dict[str, int] = field(default_factory=dict)
     totals: dict[str, float] = field(default_factory=dict)
     expanded: bool = False
@@ -77,6 +80,7 @@ class _Agent:
         self.conditions = []
         self.belief = None
         self._belief_key = None
+        self.failed: set = set()  # (observation, action) the real world refused: not chosen again there
 
     def call(self, messages, purpose, n, temperature):
         self.ep.llm_calls += 1
@@ -142,12 +146,15 @@ def run_llm_mcts(goal: str, world, state: Any, llm: LLM, seed: int = 0, config: 
             rng = seeded_rng("llm-mcts-belief", seed, len(ep.history), i)
             simulate(agent, root, simulator.load(sample_world(agent.memory, agent.belief, agent.conditions, rng)),
                      ep.history)
-        visited = [a for a in root.priors if root.visits.get(a, 0) > 0]
+        here = world.observation_text(ep.state)
+        visited = [a for a in root.priors if root.worked.get(a, 0) > 0 and (here, a) not in agent.failed]
         if not visited:
             ep.reason = "no action proposed"
             break
         action = max(visited, key=lambda a: (root.visits[a], -list(root.priors).index(a)))  # ties: first proposed
         ok, _ = ep.act(world, action)  # the only action that reaches the real world
+        if not ok:
+            agent.failed.add((here, action))
         ep.trace.append({"action": action, "visits": dict(root.visits), "ok": ok})
         agent.memory.update(world.observation_text(ep.state))
     return ep.result(world)
@@ -165,11 +172,14 @@ def simulate(agent: _Agent, root: TreeNode, state, history: list[str]) -> None:
             if agent.ep.can_call():
                 expand(agent, node, state, depth_history)
             break
-        action = select(node, agent.config.c_puct)
+        banned = {a for o, a in agent.failed if o == agent.sim.observation_text(state)} if node is root else set()
+        action = select(node, agent.config.c_puct, banned)
         if action is None:
             break
         path.append((node, action))
         ok, new_state, _ = agent.sim.attempt(state, action)
+        counts = node.worked if ok else node.refused
+        counts[action] = counts.get(action, 0) + 1
         if not ok:
             value = 0.0  # invalid in this sampled world
             break
@@ -181,11 +191,14 @@ def simulate(agent: _Agent, root: TreeNode, state, history: list[str]) -> None:
         parent.totals[action] = parent.totals.get(action, 0.0) + value
 
 
-def select(node: TreeNode, c_puct: float) -> str | None:
-    """PUCT over the node's proposed actions; ties: first proposed."""
+def select(node: TreeNode, c_puct: float, banned=frozenset()) -> str | None:
+    """PUCT over the node's proposed actions, leaving out those that failed in every sampled world
+    tried so far and those the real world refused here; ties: first proposed."""
     total = sum(node.visits.values())
     best, best_score = None, -math.inf
     for action, prior in node.priors.items():
+        if action in banned or (node.refused.get(action, 0) and not node.worked.get(action, 0)):
+            continue
         n = node.visits.get(action, 0)
         q = node.totals.get(action, 0.0) / n if n else 0.0
         score = q + c_puct * prior * math.sqrt(total + 1) / (1 + n)
