@@ -26,11 +26,16 @@ class AgentWorld:
         self.rooms_line = "rooms: " + "; ".join(f"{name} ({i})" for name, i in rooms)
         self._texts: dict = {}
 
+    def _observe(self, state):
+        """(observation text with the rooms line, observation data), computed once per state."""
+        seen = self._texts.get(state)
+        if seen is None:
+            obs = self.world.observe(state)
+            seen = self._texts[state] = (obs.text + "\n" + self.rooms_line, obs.data)
+        return seen
+
     def observation_text(self, state) -> str:
-        text = self._texts.get(state)
-        if text is None:
-            text = self._texts[state] = self.world.observe(state).text + "\n" + self.rooms_line
-        return text
+        return self._observe(state)[0]
 
     def attempt(self, state, action: str):
         return self.world.attempt(state, action)
@@ -41,7 +46,7 @@ class AgentWorld:
             parsed = parse_subtask(subtask)
         except HouseholdError as exc:
             raise ValueError(str(exc)) from None
-        return observed_subtask_done(self.world.observe(state).data, parsed)
+        return observed_subtask_done(self._observe(state)[1], parsed)
 
     def goal_status(self, state) -> tuple[int, int]:
         status = self.world.goal_status(state)
