@@ -388,9 +388,8 @@ def _death(status) -> dict:
         name = signal.Signals(sig).name if sig in signal.Signals._value2member_map_ else str(sig)
         if sig == getattr(signal, "SIGXCPU", None):
             return _outcome("budget_exceeded", "CpuBudgetExceeded", "the plan used up its CPU seconds (SIGXCPU)")
-        if sig == signal.SIGKILL:
-            return _outcome("budget_exceeded", "CpuBudgetExceeded", "the plan's process was killed (SIGKILL: the "
-                                                                    "hard CPU limit or the system's memory)")
+        if sig == signal.SIGKILL:  # not the host's kill (that is a deadline verdict): the system's, e.g. out of memory
+            return _outcome("error", "SandboxKilled", "the plan's process was killed by SIGKILL from outside")
         if sig == getattr(signal, "SIGXFSZ", None):
             return _outcome("error", "FileSizeExceeded", "the plan's process tried to write a file (SIGXFSZ)")
         return _outcome("error", "SandboxCrash", f"the plan's process died of signal {name}")
