@@ -411,3 +411,34 @@ def test_after_a_memory_heavy_plan_the_next_plan_gets_a_fresh_process_and_its_fu
     light, _, _ = run("rows = ['r' * 99000 for i in range(1000)]\nprint(len(rows))",
                       Budgets(memory_bytes=256 << 20, steps=10**8, seconds=30))
     assert light.status == "ok" and light.printed == "1000\n"
+
+
+@pytest.mark.parametrize("data, too_big", [
+    (b"\x00\x00\x00\x05hello", False),  # not JSON
+    (b"\x00\x00\x00\x03[1]", False),  # JSON, not an object
+    (b"\x00\x00\x00\x04\xff\xfe{}", False),  # not ASCII
+    (b"\x7f\xff\xff\xff", True),  # a frame larger than the budget
+])
+def test_garbage_from_a_plan_process_is_refused_by_the_host(data, too_big):
+    from reference.sandbox_wire import FrameReader, WireError
+    with pytest.raises(WireError) as caught:
+        FrameReader(1_000).feed(data)
+    assert caught.value.too_big is too_big
+
+
+@pytest.mark.parametrize("message", [{"t": "ret", "value": {"Q": 1}}, {"t": "err", "error": ["x"]}, {"t": "boom"},
+                                     {"t": "ret", "value": {"D": [[1]]}}])
+def test_malformed_replies_and_values_are_refused(message):
+    from reference.sandbox_process import decode_reply
+    from reference.sandbox_wire import WireError
+    with pytest.raises(WireError):
+        decode_reply(message)
+
+
+def test_wire_values_round_trip_with_their_types():
+    from reference.sandbox_values import PlanSet
+    from reference.sandbox_wire import decode, encode
+    value = [(1, 2.5), {3: "x", "k": [None, True]}, PlanSet(["b", "a"]), float("inf"), 2**200]
+    back = decode(json.loads(json.dumps(encode(value, 100), allow_nan=False)))
+    assert back[0] == (1, 2.5) and back[1] == {3: "x", "k": [None, True]} and list(back[2]) == ["b", "a"]
+    assert back[3] == float("inf") and back[4] == 2**200
