@@ -1,15 +1,16 @@
 """The second layer of the sandbox: the plan runs in a child process under OS limits (docs/sandbox.md).
 
 A small fork server (`reference.sandbox_zygote`) is started once per host
-process with a fixed PYTHONHASHSEED and without numpy, pymunk or the world: forking
-it costs about a millisecond, where forking the host would copy its whole heap.
-For each plan it forks a child that sets its limits (RLIMIT_AS, RLIMIT_CPU,
-RLIMIT_FSIZE 0, RLIMIT_CORE 0), joins a process group of its own, and runs the
-checked plan; every provided call is a message to this process (`CallHost`).
-Here the host waits on the child's socket with the wall-clock deadline, kills
-the child's process group when it passes, reads frames bounded in bytes, keeps
-the child's own stdout/stderr (capped) as data, and turns whatever happened
-(a result, a signal, an exit code, garbage, silence) into an outcome.
+process with a fixed PYTHONHASHSEED and without numpy, pymunk or the world; it
+forks a plan process, which sets its limits (RLIMIT_AS, RLIMIT_FSIZE 0,
+RLIMIT_CORE 0, and a soft RLIMIT_CPU per plan), joins a process group of its own
+and runs the checked plans it is sent, one at a time, each with a fresh
+interpreter; every provided call is a message to this process (`CallHost`).
+Here the host waits on the plan socket with the wall-clock deadline, kills the
+plan process's group when it passes, reads frames bounded in bytes, keeps the
+plan process's own stdout/stderr (capped) as data, and turns whatever happened
+(a result, a signal, an exit code, garbage, silence) into an outcome. A killed
+or dead plan process is replaced by a fresh fork for the next plan.
 
 Where fork or AF_UNIX sockets are missing (not POSIX), or when asked, the plan
 runs in this process through the same channel and host, with the interpreter's
