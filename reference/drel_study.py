@@ -47,11 +47,20 @@ class TaskGoalEvaluation(TTAEvaluation):
         if key not in self.cache:
             sub_vec, obs_vec = self.index.embedder.embed([subtask, observation])
             sub_len, obs_len = length(sub_vec), length(obs_vec)
-            ranked = sorted((-(self.index.goal_vectors[i].sim(sub_vec, sub_len) + self.task_sims[i]
-                               + self.index.state_vectors[i][0].sim(obs_vec, obs_len)) / 3.0, i)
-                            for i in range(len(self.index.segments)))[: self.index.top_k]
-            sims = tuple(self.index.goal_vectors[i].sim(sub_vec, sub_len) for _, i in ranked)
-            self.cache[key] = Relevant(tuple(i for _, i in ranked), sims,
+            top_k, best_task = self.index.top_k, max(self.task_sims, default=0.0)
+            groups = sorted(((vec.sim(sub_vec, sub_len), members) for _, vec, members in self.index.goal_groups),
+                            key=lambda item: -item[0])
+            ranked: list[tuple[float, int, float]] = []
+            for sub_sim, members in groups:  # exact top K: stop once no segment left could enter it
+                if len(ranked) >= top_k and -(sub_sim + best_task + 1.0) / 3.0 > ranked[top_k - 1][0]:
+                    break
+                for i in members:
+                    state_sim = self.index.state_vectors[i][0].sim(obs_vec, obs_len)
+                    ranked.append((-(sub_sim + self.task_sims[i] + state_sim) / 3.0, i, sub_sim))
+                ranked.sort()
+                del ranked[top_k:]
+            sims = tuple(sub_sim for _, _, sub_sim in ranked)
+            self.cache[key] = Relevant(tuple(i for _, i, _ in ranked), sims,
                                        tuple(costs.softmax_weights(sims, self.index.temperature)) if ranked else ())
         return self.cache[key]
 
