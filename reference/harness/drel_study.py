@@ -1,6 +1,6 @@
 """How the choice of D_rel shapes TTA*'s g/h balance (docs/spec-notes.md C2): a measurement, not a method.
 
-    python -m reference.drel_study --limit 60 --seeds 1
+    python -m reference.harness.drel_study --limit 60 --seeds 1
 
 runs TTA* on the first ``limit`` hard Base tasks (Table II's split) with the scripted LLM under
 three D_rel policies and prints, per policy, SR/GCR and what the open list was ordered by:
@@ -115,7 +115,7 @@ def main(argv: list[str] | None = None) -> int:
     from reference.harness import household
     from reference.tta import run_tta
 
-    parser = argparse.ArgumentParser(prog="python -m reference.drel_study", description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m reference.harness.drel_study", description=__doc__.split("\n\n")[0])
     parser.add_argument("--limit", type=int, default=60, help="first N hard Base tasks (default 60)")
     parser.add_argument("--seeds", type=int, default=1, help="episode seeds 0..N-1 (default 1)")
     args = parser.parse_args(argv)
