@@ -187,8 +187,12 @@ def _print(table: list[dict], as_json: bool, extra: dict | None = None) -> None:
 def _run(args, methods, splits) -> list[dict]:
     _check(args)
     jobs = _jobs(methods, splits, args.seeds, args.limit)
-    llm_spec = (args.llm, args.model, str(args.record) if args.record else None, args.api_key_env, args.llm_timeout)
-    return rows(jobs, run_jobs(jobs, args.workers, llm_spec), args.seeds)
+    return rows(jobs, run_jobs(jobs, args.workers, llm_spec(args)), args.seeds)
+
+
+def llm_spec(args) -> tuple:
+    """What a worker needs to build the LLM of --llm/--model/--record/--api-key-env/--llm-timeout."""
+    return (args.llm, args.model, str(args.record) if args.record else None, args.api_key_env, args.llm_timeout)
 
 
 def _table1(args) -> int:

@@ -12,17 +12,16 @@ Jobs run through `bench_household.run_jobs`: the figures do not depend on `--wor
 from __future__ import annotations
 
 import json
-from pathlib import Path
-from xml.sax.saxutils import escape
+import math
 
 from reference import metrics
 from reference.commands import CommandError
 from reference.commands import bench_household as household_bench
+from reference.harness import files
+from reference.harness.charts import line_chart
 
 BUDGET_METHODS = ("tta", "cot", "progprompt", "llm_mcts", "global_astar", "llm_mcts_oracle")
 SENSITIVITY_CORRELATIONS = ("independent", "episode")
-COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22",
-           "#17becf", "#000000")
 
 
 def register(sub) -> None:
@@ -72,7 +71,7 @@ def _tasks(split, difficulty, limit):
 
 
 def _llm_spec(args) -> tuple:
-    return (args.llm, args.model, str(args.record) if args.record else None, args.api_key_env)
+    return household_bench.llm_spec(args)
 
 
 def budget_rows(jobs: list[tuple], results: list[dict]) -> list[dict]:
@@ -92,7 +91,7 @@ def _budget(args) -> int:
             for i in _tasks(args.split, args.difficulty, args.limit) for seed in range(args.seeds)]
     table = budget_rows(jobs, household_bench.run_jobs(jobs, args.workers, _llm_spec(args)))
     title = f"SR against the LLM-call budget per task ({args.split}/{args.difficulty})"
-    Path(args.svg).write_text(line_chart_svg(table, title), encoding="utf-8")
+    files.atomic_write_text(args.svg, budget_chart(table, title))
     if args.json:
         print(json.dumps({"rows": table, "svg": args.svg}, sort_keys=True))
         return 0
@@ -131,48 +130,11 @@ def _sensitivity(args) -> int:
     return 0
 
 
-def line_chart_svg(rows: list[dict], title: str, width: int = 720, height: int = 440) -> str:
-    """SR (%) against the budget (log scale), one labelled line per method, axes, ticks and a legend."""
-    left, right, top, bottom = 70, 190, 50, 60
+def budget_chart(rows: list[dict], title: str) -> str:
+    """SR (%) against the budget on a log scale, one labelled line per method."""
     budgets = sorted({r["budget"] for r in rows})
     methods = list(dict.fromkeys(r["method"] for r in rows))
-    import math
-
-    lo, hi = math.log(budgets[0]), math.log(budgets[-1]) if budgets[-1] > budgets[0] else math.log(budgets[0]) + 1
-
-    def x(b: float) -> float:
-        return left + (math.log(b) - lo) / (hi - lo) * (width - left - right)
-
-    def y(sr: float) -> float:
-        return top + (100.0 - sr) / 100.0 * (height - top - bottom)
-
-    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
-           f'viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="12">',
-           f'<rect width="{width}" height="{height}" fill="white"/>',
-           f'<text x="{width / 2:.0f}" y="24" text-anchor="middle" font-size="15">{escape(title)}</text>']
-    for sr in range(0, 101, 20):
-        out.append(f'<line x1="{left}" y1="{y(sr):.1f}" x2="{width - right}" y2="{y(sr):.1f}" stroke="#ddd"/>')
-        out.append(f'<text x="{left - 8}" y="{y(sr) + 4:.1f}" text-anchor="end">{sr}</text>')
-    for b in budgets:
-        out.append(f'<line x1="{x(b):.1f}" y1="{height - bottom}" x2="{x(b):.1f}" y2="{height - bottom + 5}" '
-                   'stroke="black"/>')
-        out.append(f'<text x="{x(b):.1f}" y="{height - bottom + 20}" text-anchor="middle">{b}</text>')
-    out.append(f'<line x1="{left}" y1="{height - bottom}" x2="{width - right}" y2="{height - bottom}" stroke="black"/>')
-    out.append(f'<line x1="{left}" y1="{top}" x2="{left}" y2="{height - bottom}" stroke="black"/>')
-    out.append(f'<text x="{(left + width - right) / 2:.0f}" y="{height - 15}" text-anchor="middle">'
-               'LLM-call budget per task (log scale)</text>')
-    out.append(f'<text x="18" y="{(top + height - bottom) / 2:.0f}" text-anchor="middle" '
-               f'transform="rotate(-90 18 {(top + height - bottom) / 2:.0f})">success rate SR (%)</text>')
-    for k, method in enumerate(methods):
-        colour = COLOURS[k % len(COLOURS)]
-        points = sorted((r["budget"], r["sr"]) for r in rows if r["method"] == method)
-        path = " ".join(f"{x(b):.1f},{y(sr):.1f}" for b, sr in points)
-        out.append(f'<polyline points="{path}" fill="none" stroke="{colour}" stroke-width="2"/>')
-        for b, sr in points:
-            out.append(f'<circle cx="{x(b):.1f}" cy="{y(sr):.1f}" r="3" fill="{colour}"/>')
-        ly = top + 10 + 20 * k
-        out.append(f'<line x1="{width - right + 15}" y1="{ly}" x2="{width - right + 40}" y2="{ly}" '
-                   f'stroke="{colour}" stroke-width="2"/>')
-        out.append(f'<text x="{width - right + 46}" y="{ly + 4}">{escape(method)}</text>')
-    out.append("</svg>")
-    return "\n".join(out) + "\n"
+    sr = {(r["method"], r["budget"]): r["sr"] for r in rows}
+    series = [(m, [sr[m, b] for b in budgets]) for m in methods]
+    return line_chart(series, [math.log2(b) for b in budgets], title, "success rate SR (%)",
+                      "LLM-call budget per task (log scale)", [str(b) for b in budgets])

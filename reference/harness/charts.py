@@ -87,8 +87,9 @@ def bar_chart(values: list[tuple[str, float | None]], title: str, y_label: str, 
 
 
 def line_chart(series: list[tuple[str, list[float]]], xs: list[float], title: str, y_label: str,
-               x_label: str) -> str:
-    """One polyline with markers per (name, ys) over the x values ``xs``."""
+               x_label: str, x_labels: list[str] | None = None) -> str:
+    """One polyline with markers per (name, ys) over the x values ``xs`` (ticks labelled ``x_labels`` if given:
+    pass log values as ``xs`` and the plain values as labels for a log-scale axis)."""
     values = [y for _, ys in series for y in ys]
     canvas, y_of, _ = _frame(title, x_label, y_label, max(values + [0.0]))
     lo, hi = min(xs), max(xs)
@@ -96,9 +97,9 @@ def line_chart(series: list[tuple[str, list[float]]], xs: list[float], title: st
     def x_of(x: float) -> float:
         return LEFT + 20 + (WIDTH - RIGHT - LEFT - 40) * ((x - lo) / (hi - lo) if hi > lo else 0.5)
 
-    for x in xs:
+    for x, label in zip(xs, x_labels or [_tick_label(x) for x in xs]):
         canvas.line(x_of(x), HEIGHT - BOTTOM, x_of(x), HEIGHT - BOTTOM + 5)
-        canvas.text(x_of(x), HEIGHT - BOTTOM + 18, _tick_label(x), size=11, anchor="middle")
+        canvas.text(x_of(x), HEIGHT - BOTTOM + 18, label, size=11, anchor="middle")
     for i, (_, ys) in enumerate(series):
         colour = PALETTE[i % len(PALETTE)]
         points = [(x_of(x), y_of(y)) for x, y in zip(xs, ys)]
