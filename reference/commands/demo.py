@@ -19,9 +19,9 @@ from reference.task_tree import (
 from reference.tree_format import node_ids, render_ascii, render_dot, tree_to_json
 
 
-# A hard Base task on which the scripted LLM's first guess of where the plate is fails and the tree
+# A hard Base task on which the scripted LLM's first guess of where the wine glass is fails and the tree
 # recovers through an alternative branch (tests/test_cli.py checks that this still holds).
-DEMO_TASK = ("base", "hard", 16)
+DEMO_TASK = ("base", "hard", 36)
 
 
 def register(sub) -> None:

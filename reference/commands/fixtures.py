@@ -183,13 +183,13 @@ def _manifest() -> dict:
     for name, entry in data.items():
         if not isinstance(entry, dict):
             raise CommandError(f"{path}: entry {name!r} must be an object")
-        for field, kind in MANIFEST_FIELDS.items():
-            if not isinstance(entry.get(field), kind):
-                raise CommandError(f"{path}: entry {name!r}: field {field!r} must be a {kind.__name__}")
         if entry.get("stub") not in ("household", "tabletop") and not (entry.get("stub") is None
                                                                        and isinstance(entry.get("model"), str)):
             raise CommandError(f"{path}: entry {name!r}: field 'stub' must be 'household' or 'tabletop', or null "
                                "with the real model's name in 'model'")
+        for field, kind in MANIFEST_FIELDS.items():
+            if not isinstance(entry.get(field), kind):
+                raise CommandError(f"{path}: entry {name!r}: field {field!r} must be a {kind.__name__}")
         if not all(isinstance(a, str) for a in entry["command"]):
             raise CommandError(f"{path}: entry {name!r}: field 'command' must be a list of strings")
         if Path(entry["file"]).name != entry["file"]:
