@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from typing import Protocol
 
 from reference import dahlia_prompts as prompts
-from reference.dahlia_examples import CURRICULUM, Example
+from reference.dahlia_examples import CURRICULUM, POOL, Example
 from reference.dahlia_report import Report, ReportError, parse_report, render_feedback
 from reference.llm import LLM, LLMError, LLMRequest, Message, chat
 from reference.rng import seeded_rng
@@ -59,9 +59,11 @@ class Variant:
     """One framework of DAHLIA Sec. IV (Tables III/IV).
 
     ``closed_loop``: reporter feedback between episodes (Sec. III-D); ``ordered``:
-    examples in curriculum order (Sec. III-B.4), otherwise a seeded random order;
-    ``cot``: the examples keep their reasoning comments; ``style``: "dahlia"
-    (Appendix A) or "cap" (Code as Policies: API + examples + task).
+    the curriculum in its order (Sec. III-B.4), otherwise as many examples drawn at
+    random from the wider pool, in random order; ``cot``: chain-of-thought cues kept
+    (the examples' reasoning comments and the Requirements' curriculum sentence);
+    ``style``: "dahlia" (Appendix A) or "cap" (Code as Policies: API + examples +
+    task); ``lmps``: the LMPs the plan may call (CaP had no parse_completion).
     """
 
     name: str
@@ -69,6 +71,7 @@ class Variant:
     ordered: bool
     cot: bool
     style: str
+    lmps: tuple[str, ...] = ("parse_obj_name", "parse_position", "parse_completion")
 
 
 # Sec. IV: "DAHLIA (planner-only) ... operates in an open-loop manner but with the same in-context examples";
@@ -77,7 +80,9 @@ class Variant:
 FULL = Variant("full", closed_loop=True, ordered=True, cot=True, style="dahlia")
 PLANNER_ONLY = Variant("planner-only", closed_loop=False, ordered=True, cot=True, style="dahlia")
 RANDOM = Variant("random", closed_loop=True, ordered=False, cot=False, style="dahlia")
-CAP = Variant("cap", closed_loop=False, ordered=False, cot=False, style="cap")
+# CaP (Liang et al.): its tabletop LMPs parse_obj_name and parse_position, and function generation for undefined
+# helpers (our parse_function pre-pass); not DAHLIA's parse_completion (docs/spec-notes.md, "DAHLIA variants").
+CAP = Variant("cap", closed_loop=False, ordered=False, cot=False, style="cap", lmps=("parse_obj_name", "parse_position"))
 VARIANTS: dict[str, Variant] = {v.name: v for v in (CAP, PLANNER_ONLY, RANDOM, FULL)}
 
 
@@ -118,16 +123,22 @@ class DahliaResult:
     variant: str
     episodes: list[EpisodeRecord] = field(default_factory=list)
     reported_success: bool = False
+    error: str | None = None  # the planner LLM failed: the run is an error, not a failed task
 
 
 # --------------------------------------------------------------------------- prompt assembly
 
 
-def arrange_examples(examples: Sequence[Example], variant: Variant, seed: int) -> list[tuple[str, str]]:
-    """Sec. III-B.4: curriculum order with CoT; the random variants shuffle with a seeded stream."""
-    chosen = sorted(examples, key=lambda e: e.complexity)
-    if not variant.ordered:
-        seeded_rng(seed, "dahlia.examples", variant.name).shuffle(chosen)
+def arrange_examples(examples: Sequence[Example], variant: Variant, seed: int,
+                     pool: Sequence[Example] = POOL) -> list[tuple[str, str]]:
+    """Sec. III-B.4: the curriculum in order with CoT. Sec. IV: DAHLIA (random) and CaP get "randomly selected"
+    / "randomly ordered" examples: as many as the curriculum has, drawn from the wider pool by one seeded
+    stream that both share (so they see the same examples), reasoning comments removed."""
+    if variant.ordered:
+        chosen = sorted(examples, key=lambda e: e.complexity)
+    else:
+        candidates = sorted({e.title: e for e in (*pool, *examples)}.values(), key=lambda e: e.complexity)
+        chosen = seeded_rng(seed, "dahlia.examples", "draw").sample(candidates, min(len(examples), len(candidates)))
     return [(e.title, e.render(cot=variant.cot)) for e in chosen]
 
 
@@ -137,11 +148,12 @@ def api_doc(interface: PlanInterface, lmps: Mapping[str, Callable]) -> str:
 
 
 def planner_request(variant: Variant, doc: str, examples: list[tuple[str, str]], names: Sequence[str],
-                    instruction: str, feedback: Sequence[str], seed: int) -> LLMRequest:
+                    instruction: str, feedback: Sequence[str], seed: int, previous_code: str = "") -> LLMRequest:
+    """The planner's request; a closed-loop replanning prompt carries the previous plan and the feedback."""
     if variant.style == "cap":
         text = prompts.cap_prompt(doc, examples, names, instruction)
     else:
-        text = prompts.planner_prompt(doc, examples, names, instruction, feedback)
+        text = prompts.planner_prompt(doc, examples, names, instruction, feedback, previous_code, cot=variant.cot)
     return LLMRequest(chat(PLANNER_SYSTEM, text), "code_plan", seed=seed)
 
 
@@ -172,9 +184,9 @@ class LMPs:
     def __init__(self, llm: LLM, interface: PlanInterface, seed: int) -> None:
         self.llm, self.interface, self.seed = llm, interface, seed
 
-    def callables(self) -> dict[str, Callable]:
-        return {"parse_obj_name": self.parse_obj_name, "parse_position": self.parse_position,
-                "parse_completion": self.parse_completion}
+    def callables(self, names: Sequence[str] = ("parse_obj_name", "parse_position", "parse_completion")
+                  ) -> dict[str, Callable]:
+        return {name: getattr(self, name) for name in names}
 
     def _ask(self, purpose: str, text: str) -> str:
         try:
@@ -287,12 +299,13 @@ def execution_text(status: str, error: dict | None, n_actions: int) -> str:
 
 
 def report(llm: LLM, doc: str, examples: Sequence[tuple[str, str]], instruction: str, code: str, execution: str,
-           before: dict, after: dict, images: tuple[str, ...], seed: int) -> Report:
-    """Sec. III-D: the reporter judges the outcome from the instruction, the plan and paired observations.
+           before: dict, after: dict, images: tuple[str, ...], seed: int, cot: bool = True) -> Report:
+    """Sec. III-D: the reporter judges the outcome from the instruction, the plan, the execution result and
+    paired observations (the camera's images; the text lists what perception names).
 
     An unreadable answer is a failed judgement with no residuals (redundant replanning, Sec. III-D)."""
     text = prompts.reporter_prompt(doc, examples, instruction, code, execution, observation_text(before),
-                                   observation_text(after))
+                                   observation_text(after), cot=cot)
     request = LLMRequest((Message("system", REPORTER_SYSTEM), Message("user", text, images)), "report", seed=seed)
     try:
         return parse_report(first_text(llm.complete(request)))
@@ -312,36 +325,66 @@ def run_dahlia(world: DahliaWorld, interface: PlanInterface, llm: LLM, variant: 
     ``arranged`` gives the prompt's (title, text) examples directly (the golden vectors do).
     Whatever the LLM writes, this returns: a bad plan is a failed episode with feedback."""
     lmps = LMPs(llm, interface, config.seed)
-    doc = api_doc(interface, lmps.callables())
+    doc = api_doc(interface, lmps.callables(variant.lmps))
     arranged = list(arranged) if arranged is not None else arrange_examples(examples, variant, config.seed)
-    callables = {**interface.callables, **lmps.callables()}
+    callables = {**interface.callables, **lmps.callables(variant.lmps)}
     result = DahliaResult(variant.name)
     feedback: list[str] = []
+    previous_code = ""
     episodes = config.max_episodes if variant.closed_loop else 1
     for number in range(1, episodes + 1):
         before = world.observe()
         images = tuple(i for i in (world.image(),) if i)
         request = planner_request(variant, doc, arranged, world.object_names(), world.instruction,
-                                  feedback if variant.closed_loop else (), config.seed)
+                                  feedback if variant.closed_loop else (), config.seed,
+                                  previous_code if variant.closed_loop else "")
         try:
             code = extract_code(first_text(llm.complete(request)))
         except LLMError as exc:
             result.episodes.append(EpisodeRecord(number, "", [], "llm_error", {"type": "LLMError", "message": str(exc),
                                                                                 "line": None}, [], "", None, []))
+            result.error = f"the planner LLM failed in episode {number}: {exc}"
             break
         record = _execute(code, callables, interface, lmps, doc, config, number)
         after = world.observe()
         images += tuple(i for i in (world.image(),) if i)
         execution = execution_text(record.status, record.error, len(record.actions))
-        verdict = report(llm, doc, arranged, world.instruction, code, execution, before, after, images, config.seed)
+        verdict = report(llm, doc, arranged, world.instruction, code, execution, before, after, images, config.seed,
+                         variant.cot)
         record.report = verdict.as_dict()
         record.feedback = render_feedback(number, record.status, record.error, verdict)
         result.episodes.append(record)
-        if verdict.success and record.status == "ok":
+        if verdict.success:  # Sec. III-D: the reporter alone decides; the sandbox status is one of its inputs
             result.reported_success = True
             break
         feedback = feedback + record.feedback
+        previous_code = code
     return result
+
+
+def track_outcomes(callables: Mapping[str, Callable], action_names: frozenset[str]) -> tuple[dict, list[bool]]:
+    """Wrap the action callables so that each call's outcome is kept: an action that returns False (a failed
+    grasp: nothing moved) or raises is a failed action. One entry per call, in call order, as the action log."""
+    outcomes: list[bool] = []
+
+    def wrap(function: Callable) -> Callable:
+        def action(*args, **kwargs):
+            try:
+                value = function(*args, **kwargs)
+            except BaseException:
+                outcomes.append(False)
+                raise
+            outcomes.append(value is not False)
+            return value
+        action.__doc__, action.__name__ = function.__doc__, getattr(function, "__name__", "action")
+        return action
+
+    return {name: wrap(f) if name in action_names else f for name, f in callables.items()}, outcomes
+
+
+def mark_failed_actions(actions: list[dict], outcomes: Sequence[bool]) -> list[dict]:
+    """The action log with ``ok: false`` on every action whose call failed (`track_outcomes`)."""
+    return [{**a, "ok": bool(a.get("ok")) and ok} for a, ok in zip(actions, outcomes)] + actions[len(outcomes):]
 
 
 def _execute(code: str, callables: dict, interface: PlanInterface, lmps: LMPs, doc: str, config: Config,
@@ -354,8 +397,9 @@ def _execute(code: str, callables: dict, interface: PlanInterface, lmps: LMPs, d
     known = set(callables) | set(dir(builtins)) | {"math"}
     helpers, problems = lmps.parse_function(code, known, doc, config.function_depth)
     program = "\n\n".join(helpers + [code])
+    tracked, outcomes = track_outcomes(callables, interface.action_names)
     try:
-        outcome = run_plan(program, callables, set(interface.action_names), config.budgets,
+        outcome = run_plan(program, tracked, set(interface.action_names), config.budgets,
                            tuple(interface.error_types) + (LMPError,))
     except Exception as exc:  # a world callable broke outside its documented errors: still a failed episode
         return EpisodeRecord(number, code, helpers, "error", {"type": type(exc).__name__, "message": str(exc),
@@ -369,4 +413,5 @@ def _execute(code: str, callables: dict, interface: PlanInterface, lmps: LMPs, d
             error = {**error, "line": None, "message": "in a generated helper: " + error["message"]}
     if problems and error is not None:
         error = {**error, "message": error["message"] + "; " + "; ".join(problems)}
-    return EpisodeRecord(number, code, helpers, outcome.status, error, outcome.actions, outcome.printed, None, [])
+    return EpisodeRecord(number, code, helpers, outcome.status, error, mark_failed_actions(outcome.actions, outcomes),
+                         outcome.printed, None, [])

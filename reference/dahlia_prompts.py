@@ -19,16 +19,23 @@ RULE = "# " + "-" * 40
 AXES = ("left: y-    right: y+    front: x+\n"
         "rear: x-    top: z+     bottom: z-")
 
-# Appendix A, "General Requirements" (verbatim, re-wrapped).
-GENERAL_REQUIREMENTS = (
+# Appendix A, "General Requirements" (verbatim, re-wrapped): the rules, then the chain-of-thought guidance,
+# which DAHLIA (random) omits (Sec. IV: "omits CoT guidance").
+REQUIREMENTS_RULES = (
     "You are writing Python code for robot manipulation, refer to the code style in the examples below. "
     "You can use the existing APIs above, you must NOT import other packages. Our coordinate system is 3D "
     "cartesian system, but still pay attention to the orientations. Object sizes are important in some tasks as "
     "they determine object positions, so remember to get them in advance. When you are not sure about objects or "
-    "positions, you had better use parse_obj_name() and parse_position(), and clarify your return format demand. "
+    "positions, you had better use parse_obj_name() and parse_position(), and clarify your return format demand.")
+COT_GUIDANCE = (
     "The examples below are ordered from simple to complex; use them as a curriculum to infer reusable planning "
     "patterns, and reason step-by-step (in comments) to adapt these patterns to the current task rather than "
     "copying code verbatim.")
+GENERAL_REQUIREMENTS = REQUIREMENTS_RULES + " " + COT_GUIDANCE
+
+
+def general_requirements(cot: bool = True) -> str:
+    return GENERAL_REQUIREMENTS if cot else REQUIREMENTS_RULES
 
 # Appendix A, the reporter's requirements (verbatim, re-wrapped): its own opening and closing sentences around
 # "...(same instruction as planner)...", which we fill with the planner's General Requirements.
@@ -98,12 +105,15 @@ def feedback_block(feedback: Sequence[str]) -> str:
 
 
 def planner_prompt(api_doc: str, examples: Sequence[tuple[str, str]], object_names: Sequence[str],
-                   instruction: str, feedback: Sequence[str] = ()) -> str:
-    """DAHLIA Appendix A: the planner prompt, sections in the paper's order; feedback per Sec. III-D."""
+                   instruction: str, feedback: Sequence[str] = (), previous_code: str = "", cot: bool = True) -> str:
+    """DAHLIA Appendix A: the planner prompt, sections in the paper's order. Replanning (Sec. III-D: the planner
+    "refine[s] its actions"): the previous episode's code plan, then the feedback of every earlier episode."""
     parts = [section("Existing Method Explanations", api_doc),
              section("Orientations in the Coordinate System", AXES),
-             section("General Requirements", GENERAL_REQUIREMENTS),
+             section("General Requirements", general_requirements(cot)),
              section("Task Examples", examples_block(examples))]
+    if previous_code.strip():
+        parts.append(section("Code Plan of the Previous Episode", previous_code))
     if feedback:
         parts.append(section("Feedback from the Previous Episodes", feedback_block(feedback)))
     parts.append(section("Current Task", current_task(object_names, instruction)))
@@ -118,10 +128,10 @@ def cap_prompt(api_doc: str, examples: Sequence[tuple[str, str]], object_names: 
 
 
 def reporter_prompt(api_doc: str, examples: Sequence[tuple[str, str]], instruction: str, code: str, execution: str,
-                    before: str, after: str) -> str:
+                    before: str, after: str, cot: bool = True) -> str:
     """DAHLIA Sec. III-D + Appendix A: "basically the same structure" as the planner's, except the inputs
     (instruction, plan, paired observations) and the requirements."""
-    requirements = "\n".join([REPORTER_INTRO, GENERAL_REQUIREMENTS, REPORTER_FEEDBACK, REPORTER_SCHEMA])
+    requirements = "\n".join([REPORTER_INTRO, general_requirements(cot), REPORTER_FEEDBACK, REPORTER_SCHEMA])
     return "\n".join([
         section("Existing Method Explanations", api_doc),
         section("Orientations in the Coordinate System", AXES),

@@ -69,7 +69,8 @@ def test_same_output_under_any_hash_seed():
     (["dahlia", "--task", "A", "--llm", "replay:does/not/exist.jsonl"], "cannot read recording"),
     (["dahlia", "--task", "A", "--max-episodes", "0"], "--max-episodes must be at least 1"),
     (["sandbox", "run", "does/not/exist.py", "--task", "A"], "No such file"),
-    (["bench", "table3", "--seeds", "0"], "--seeds must be at least 1"),
+    (["bench", "table3", "--seeds", "0"], "--seeds must be in 1..1000000"),
+        (["bench", "table3", "--seeds", "1000001"], "the in-context examples' scenes use the seeds above"),
     (["bench", "table4", "--variants", "full,best"], "unknown variant best"),
 ])
 def test_bad_arguments_are_one_line_errors_with_exit_2(args, message):

@@ -39,9 +39,9 @@ def test_planner_prompt_vector_has_appendix_a_sections_in_order():
     doc = next(d for d in cases("dahlia.prompt") if d["case"] == "planner-with-feedback")
     text = doc["expected"]["text"]
     order = ["Existing Method Explanations", "Orientations in the Coordinate System", "General Requirements",
-             "Task Examples", "Feedback from the Previous Episodes", "Current Task"]
+             "Task Examples", "Code Plan of the Previous Episode", "Feedback from the Previous Episodes", "Current Task"]
     assert [text.index(f"# {t}\n") for t in order] == sorted(text.index(f"# {t}\n") for t in order)
-    assert "put_first_on_second(obj1, obj2) -> None" in text and "left: y-    right: y+    front: x+" in text
+    assert "put_first_on_second(obj1, obj2) -> bool" in text and "left: y-    right: y+    front: x+" in text
 
 
 def test_a_plan_that_strays_from_the_transcript_is_a_replay_mismatch_error():

@@ -127,9 +127,47 @@ def test_hostile_or_broken_plans_become_failed_episodes_with_feedback(plan, stat
     assert not result.reported_success
 
 
-def test_success_needs_a_clean_run_even_if_the_reporter_says_done():
-    _, result = run(FakeLLM(code_plan=["x = 1 / 0\n", STACK], report=[DONE]), max_episodes=3)
-    assert [e.status for e in result.episodes] == ["error", "ok"] and result.reported_success
+def test_the_reporter_alone_decides_and_reads_the_sandbox_status():
+    """Sec. III-D: the reporter's verdict ends the loop even after a plan error; the error is in its prompt."""
+    llm = FakeLLM(code_plan=["x = 1 / 0\n", STACK], report=[DONE])
+    _, result = run(llm, max_episodes=3)
+    assert [e.status for e in result.episodes] == ["error"] and result.reported_success
+    reporter_text = [r for r in llm.requests if r.purpose == "report"][0].messages[1].content
+    assert "status error" in reporter_text and "ZeroDivisionError" in reporter_text
+    llm = FakeLLM(code_plan=[STACK, STACK], report=[NOT_DONE, DONE])
+    _, result = run(llm, max_episodes=3)
+    assert [e.status for e in result.episodes] == ["ok", "ok"] and result.reported_success
+
+
+def test_the_replanning_prompt_carries_the_previous_plan_and_the_feedback():
+    first = "put_first_on_second('small red block with obj_id 2', 'green zone with obj_id 1')\n"
+    llm = FakeLLM(code_plan=[first, STACK], report=[NOT_DONE, DONE])
+    run(llm, max_episodes=3)
+    plans = [r.messages[1].content for r in llm.requests if r.purpose == "code_plan"]
+    assert "Code Plan of the Previous Episode" not in plans[0]
+    section = plans[1].split("# Code Plan of the Previous Episode\n")[1]
+    assert section.split("# Feedback from the Previous Episodes")[0].count(first.strip()) == 1
+    assert "is not yet stacked on green zone with obj_id 1." in plans[1]
+    llm = FakeLLM(code_plan=[first], report=[NOT_DONE])
+    run(llm, dahlia.PLANNER_ONLY)
+    assert len([r for r in llm.requests if r.purpose == "code_plan"]) == 1
+
+
+def test_a_failed_grasp_is_a_failed_action_in_the_log():
+    """An action that returns False (the tabletop's failed grasp: nothing moved) is logged ``ok: false``."""
+    world = ToyWorld()
+    calls = []
+
+    def put(obj1, obj2):
+        calls.append(obj1)
+        if len(calls) == 1:
+            return False
+        return world.put_first_on_second(obj1, obj2)
+    put.__doc__ = world.put_first_on_second.__doc__
+    interface = dahlia.PlanInterface({"put_first_on_second": put, "get_obj_names": world.get_obj_names},
+                                     frozenset({"put_first_on_second"}), (ToyError,), "")
+    result = dahlia.run_dahlia(world, interface, FakeLLM(code_plan=[STACK], report=[DONE]), dahlia.FULL)
+    assert [a["ok"] for a in result.episodes[0].actions] == [False, True]
 
 
 def test_parse_function_supplies_a_missing_helper_and_its_helpers_with_a_depth_limit():
@@ -166,9 +204,12 @@ def test_unreadable_reporter_answer_is_a_failed_judgement_not_a_crash():
     assert len(result.episodes) == 2 and "could not be used" in result.episodes[0].feedback[0]
 
 
-def test_llm_failure_of_the_planner_ends_the_run_as_a_failed_episode():
+def test_llm_failure_of_the_planner_makes_the_run_an_error():
     _, result = run(FakeLLM(report=[DONE]))
     assert [e.status for e in result.episodes] == ["llm_error"] and not result.reported_success
+    assert result.error and "planner LLM failed in episode 1" in result.error
+    _, result = run(FakeLLM(code_plan=[STACK], report=[DONE]))
+    assert result.error is None
 
 
 def test_report_schema_parsing_and_rendering():
@@ -187,14 +228,30 @@ def test_report_schema_parsing_and_rendering():
     assert lines == ["episode 2: the plan stopped (error) with NameError at line 4: x"]
 
 
-def test_random_variants_shuffle_examples_by_seed_and_drop_cot():
+def test_random_variants_draw_from_the_wider_pool_by_seed_and_drop_every_cot_cue():
     full = dahlia.arrange_examples(dahlia.CURRICULUM, dahlia.FULL, 0)
     assert [t for t, _ in full] == [e.title for e in sorted(dahlia.CURRICULUM, key=lambda e: e.complexity)]
     assert any("# Think:" in code for _, code in full)
-    shuffled = [dahlia.arrange_examples(dahlia.CURRICULUM, dahlia.RANDOM, s) for s in range(4)]
-    assert all("# Think:" not in code for arrangement in shuffled for _, code in arrangement)
-    assert len({tuple(t for t, _ in a) for a in shuffled}) > 1
-    assert dahlia.arrange_examples(dahlia.CURRICULUM, dahlia.RANDOM, 3) == shuffled[3]
+    drawn = [dahlia.arrange_examples(dahlia.CURRICULUM, dahlia.RANDOM, s) for s in range(8)]
+    assert all(len(a) == len(dahlia.CURRICULUM) for a in drawn)
+    assert all("#" not in code.split("\n", 2)[2] for arrangement in drawn for _, code in arrangement)
+    assert len({tuple(t for t, _ in a) for a in drawn}) > 1
+    pool_only = {e.title for e in dahlia.POOL} - {e.title for e in dahlia.CURRICULUM}
+    assert any(t in pool_only for a in drawn for t, _ in a), "the draw reaches beyond the curriculum"
+    assert dahlia.arrange_examples(dahlia.CURRICULUM, dahlia.RANDOM, 3) == drawn[3]
+    assert dahlia.arrange_examples(dahlia.CURRICULUM, dahlia.CAP, 3) == drawn[3], "CaP and random see the same"
+    doc = dahlia.prompts
+    random_prompt = doc.planner_prompt("", drawn[0], [], "Stack all blocks in the red zone.", cot=False)
+    assert "curriculum" not in random_prompt and "step-by-step" not in random_prompt
+    assert "step-by-step" in doc.planner_prompt("", full, [], "Stack all blocks in the red zone.")
+
+
+def test_cap_has_only_the_lmps_code_as_policies_had():
+    llm = FakeLLM(code_plan=[STACK], report=[DONE])
+    run(llm, dahlia.CAP)
+    plan = [r for r in llm.requests if r.purpose == "code_plan"][0].messages[1].content
+    assert "parse_obj_name(" in plan and "parse_position(" in plan and "parse_completion" not in plan
+    assert "General Requirements" not in plan and "Orientations" not in plan
 
 
 from hypothesis import given, settings, strategies as st
@@ -220,7 +277,9 @@ def test_no_llm_output_crashes_the_loop(answers):
     world, result = run(ArbitraryLLM(answers), max_episodes=2)
     assert 1 <= len(result.episodes) <= 2
     assert all(e.status in {"ok", "rejected", "error", "budget_exceeded", "no_code", "llm_error"} for e in result.episodes)
-    assert result.reported_success == (result.episodes[-1].status == "ok" and result.episodes[-1].report["success"])
+    last = result.episodes[-1]
+    assert result.reported_success == bool(last.report and last.report["success"])
+    assert (result.error is not None) == (last.status == "llm_error")
 
 
 def test_a_response_without_text_is_an_llm_error_episode():

@@ -13,6 +13,7 @@ from pathlib import Path
 
 from reference import dahlia
 from reference.commands import CommandError
+from reference.dahlia_examples import EXAMPLE_SEEDS
 from reference.harness.tabletop import make_llm, plan_interface, run_episode, tabletop_env
 from reference.sandbox import run_plan
 
@@ -96,8 +97,8 @@ def _dahlia(args) -> int:
         print(json.dumps({"task": args.task, "seed": args.seed, "variant": args.variant,
                           "instruction": env.instruction, "success": success,
                           "reported_success": result.reported_success, "episodes": episodes,
-                          "llm_calls": llm.calls}, sort_keys=True))
-        return 0
+                          "llm_calls": llm.calls, "error": result.error}, sort_keys=True))
+        return _exit(result)
     print(f"Task {args.task} seed {args.seed} ({args.variant}): {env.instruction}")
     for i, e in enumerate(result.episodes, start=1):
         print(f"\n=== episode {i}: {e.status}" + (f" ({e.error['type']}: {e.error['message']})" if e.error else ""))
@@ -110,6 +111,14 @@ def _dahlia(args) -> int:
         for line in e.feedback:
             print("    " + line)
     print(f"\nground truth: {'success' if success else 'failure'}; {llm.calls} LLM calls")
+    return _exit(result)
+
+
+def _exit(result) -> int:
+    """A planner LLM failure makes the run an error: one line on stderr, exit status 1."""
+    if result.error:
+        print(f"error: {result.error}", file=sys.stderr)
+        return 1
     return 0
 
 
@@ -145,7 +154,9 @@ def bench_rates(tasks, variants, seeds: int, progress=None, llm_factory=None) ->
             wins = 0
             for seed in range(seeds):
                 llm = llm_factory() if llm_factory else make_llm("scripted")
-                _, success, _ = run_episode(task, seed, variant, llm)
+                result, success, _ = run_episode(task, seed, variant, llm)
+                if result.error:  # a dead planner LLM is not a failed task
+                    raise CommandError(f"{variant} {task} seed {seed}: {result.error}")
                 wins += success
             rates[variant][task] = round(100.0 * wins / seeds, 1)
             if progress:
@@ -162,8 +173,9 @@ def _split(spec: str, allowed, what: str) -> list[str]:
 
 
 def _bench(args) -> int:
-    if args.seeds < 1:
-        raise CommandError(f"--seeds must be at least 1, got {args.seeds}")
+    if not 1 <= args.seeds <= EXAMPLE_SEEDS.start:
+        raise CommandError(f"--seeds must be in 1..{EXAMPLE_SEEDS.start} (the in-context examples' scenes use the "
+                           f"seeds above), got {args.seeds}")
     all_tasks = TABLE3 + TABLE4
     tasks = _split(args.tasks, all_tasks, "task")
     variants = _split(args.variants, BENCH_ORDER, "variant")

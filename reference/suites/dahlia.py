@@ -51,13 +51,14 @@ def run_prompt(data: dict) -> dict:
         pairs = [(str(t), str(x)) for t, x in examples]
         if kind == "cap":
             return {"text": prompts.cap_prompt(doc, pairs, objects, instruction)}
-        return {"text": prompts.planner_prompt(doc, pairs, objects, instruction, data.get("feedback", []))}
+        return {"text": prompts.planner_prompt(doc, pairs, objects, instruction, data.get("feedback", []),
+                                               str(data.get("previous_code", "")), bool(data.get("cot", True)))}
     if kind == "reporter":
         examples, instruction, code, execution, before, after = _need(
             data, "examples", "instruction", "code", "execution", "before", "after")
         return {"text": prompts.reporter_prompt(prompts.explain_all(_docs(data)), [(str(t), str(x)) for t, x in examples],
                                                 instruction, code, execution, dahlia.observation_text(before),
-                                                dahlia.observation_text(after))}
+                                                dahlia.observation_text(after), bool(data.get("cot", True)))}
     if kind == "parse_obj_name":
         return {"text": prompts.parse_obj_name_prompt(*_need(data, "dsc", "ctxt"))}
     if kind == "parse_position":
@@ -90,7 +91,7 @@ def prompt_cases() -> list[Case]:
         examples = [list(p) for p in dahlia.arrange_examples(CURRICULUM, variant, 2)]
         cases.append(Case(f"planner-{variant.name}", f"planner prompt, {variant.name} examples", *PROMPT_SPEC,
                           {"kind": "planner", "api_docs": docs, "examples": examples, "objects": names,
-                           "instruction": instruction, "feedback": []}))
+                           "instruction": instruction, "feedback": [], "cot": variant.cot}))
     examples = [list(p) for p in dahlia.arrange_examples(CURRICULUM, dahlia.FULL, 2)]
     feedback = ["episode 1: the plan stopped (error) with NameError at line 3: name 'stack' is not defined",
                 "episode 1: a small orange block with obj_id 5 at (0.498, -0.084, 0.020) is not yet stacked on "
@@ -98,7 +99,8 @@ def prompt_cases() -> list[Case]:
     cases.append(Case("planner-with-feedback", "planner prompt carrying the reporter's feedback",
                       "DAHLIA Sec. III-D", "structured feedback is provided to guide the generation of a revised plan "
                       "in the next episode", {"kind": "planner", "api_docs": docs, "examples": examples,
-                                              "objects": names, "instruction": instruction, "feedback": feedback}))
+                                              "objects": names, "instruction": instruction, "feedback": feedback,
+                                              "previous_code": "stack(blocks, 'orange zone with obj_id 1')\n"}))
     cap_examples = [list(p) for p in dahlia.arrange_examples(CURRICULUM, dahlia.CAP, 2)]
     cases.append(Case("cap", "CaP-style prompt", "DAHLIA Sec. IV", "By introducing randomly ordered in-context "
                       "examples from the original task pool (Fig. 3 A-J) into CaP",
@@ -205,8 +207,9 @@ def _variant(data) -> dahlia.Variant:
     if not isinstance(data, dict):
         raise DahliaInputError("variant: expected an object")
     try:
+        lmps = tuple(str(n) for n in data.get("lmps", dahlia.Variant.lmps))
         return dahlia.Variant(str(data["name"]), bool(data["closed_loop"]), bool(data["ordered"]), bool(data["cot"]),
-                              str(data["style"]))
+                              str(data["style"]), lmps)
     except KeyError as exc:
         raise DahliaInputError(f"variant: missing field {exc}") from None
 
@@ -271,7 +274,7 @@ def _record(task: str, seed: int, variant: dahlia.Variant, llm) -> dict:
                                                             interface.error_types, interface.frame_doc),
                       recording_llm, variant, config, arranged=arranged)
     return {"variant": {"name": variant.name, "closed_loop": variant.closed_loop, "ordered": variant.ordered,
-                        "cot": variant.cot, "style": variant.style},
+                        "cot": variant.cot, "style": variant.style, "lmps": list(variant.lmps)},
             "config": {"max_episodes": config.max_episodes, "function_depth": config.function_depth, "seed": seed},
             "examples": [list(p) for p in arranged], "api_docs": docs, "action_names": sorted(interface.action_names),
             "frame_doc": interface.frame_doc, "instruction": world.instruction,

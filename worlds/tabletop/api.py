@@ -121,14 +121,15 @@ class TabletopAPI:
 
     # -- manipulation --------------------------------------------------------------
     def put_first_on_second(self, obj1, obj2):
-        """put_first_on_second(obj1, obj2) -> None
+        """put_first_on_second(obj1, obj2) -> bool
         Let the robot pick the object named obj1 and put it on obj2: another object's name
         (onto a block: on top of its stack; into a bowl; into a zone: at its centre, aligned
         with it; onto an L-shaped fixture: into its (0,0) slot), or a pose [x, y] /
         [x, y, z] / [[x, y, z], [qx, qy, qz, qw]] (without a rotation the object is placed
         with rotation [0, 0, 0, 1]). The object lands on whatever lies beneath the target
         point; placed too far from the centre of what is beneath, it topples to the table
-        beside it. Placement is slightly noisy, and a grasp occasionally fails (nothing moves).
+        beside it. Placement is slightly noisy, and a grasp occasionally fails: nothing moves and
+        the call returns False (True when the object was placed).
         Whatever rested on obj1 falls to the table, except a bowl's contents, which move with it.
         """
         if not isinstance(obj1, str):
@@ -141,7 +142,7 @@ class TabletopAPI:
         else:
             x, y, yaw = arguments.pose(obj2, "obj2")
             self._world.check_put(source, None)
-        self._world.put(source, x, y, yaw)
+        return self._world.put(source, x, y, yaw)
 
     # -- helpers (not part of the plan-facing API) ---------------------------------
     def _objects(self, arg, what: str) -> list[TableObject]:
