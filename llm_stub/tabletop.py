@@ -13,16 +13,18 @@ from __future__ import annotations
 
 import ast
 import re
+from dataclasses import dataclass
 
+from llm_stub import tabletop_adapt as adapt
 from llm_stub import tabletop_reporter
 from llm_stub.tabletop_plans import HELPERS, Slips, Writer, break_syntax
 from llm_stub.tabletop_repair import repair_plan
-from llm_stub.tabletop_tasks import AREAS, FAMILY_SKILLS, SEEN, SKILL_CUES, TABLE, colour_of, family_of, kind_of
+from llm_stub.tabletop_tasks import AREAS, SKILL_CUES, TABLE, colour_of, family_of, kind_of
 from reference.llm import LLMRequest, LLMResponse
 from reference.rng import seeded_rng
 
 # ---- the error model (calibrated once on CaP, original pool; docs/llm-stub.md, tabletop card) -----------------
-# Per family: (concept error rate, off-by-one geometry rate) with no helpful prompt content at all.
+# Per family: (concept, geometry) slip rates of a plan at the reference novelty and length below.
 # The a-priori guesses the calibration scales (written before any run; `lhref bench dahlia-calibrate`).
 CALIBRATION_PRIOR = {
     "stack_all": (0.02, 0.02), "stack_by_size": (0.30, 0.20), "stack_by_colour": (0.25, 0.15),
@@ -33,10 +35,10 @@ CALIBRATION_PRIOR = {
 # Seen families (A-J): a grid search of one multiplier per family on CaP over seeds 0-49, matching DAHLIA
 # Table III's CaP row (docs/llm-stub.md, tabletop card, "Calibration"); nothing else was fitted.
 CALIBRATED = {
-    "alternating": (0.6, 0.45), "bowls_matching": (0.8, 0.4), "bowls_mismatching": (0.95, 0.5),
-    "move_area": (0.375, 0.375), "move_size_area": (0.75, 0.6), "stack_all": (0.005, 0.005),
-    "stack_by_colour": (0.75, 0.45), "stack_by_size": (0.6, 0.4), "stack_relative": (0.95, 0.95),
-    "stack_selected": (0.9, 0.45),
+    "alternating": (0.4, 0.3), "bowls_matching": (0.95, 0.5), "bowls_mismatching": (0.875, 0.438),
+    "move_area": (0.375, 0.375), "move_size_area": (0.625, 0.5), "stack_all": (0.005, 0.005),
+    "stack_by_colour": (0.25, 0.15), "stack_by_size": (0.225, 0.15), "stack_relative": (0.95, 0.95),
+    "stack_selected": (0.45, 0.225),
 }
 # Unseen families (G1-G10): relative difficulties written down before any run, times the mean multiplier the
 # seen families needed (SEEN_SCALE, computed); Table IV was never used to set them.
@@ -48,22 +50,27 @@ UNSEEN_PRIOR = {
 SEEN_SCALE = sum(CALIBRATED[f][0] / CALIBRATION_PRIOR[f][0] for f in CALIBRATED) / len(CALIBRATED)
 BASE_RATES = {**CALIBRATED, **{f: (min(0.95, c * SEEN_SCALE), min(0.95, g * SEEN_SCALE))
                                for f, (c, g) in UNSEEN_PRIOR.items()}}
+
+
+@dataclass(frozen=True)
+class Mechanism:
+    """How the prompt's examples shape the slips (llm_stub.tabletop_adapt; docs/llm-stub.md, tabletop card).
+
+    concept/geometry = base rate x (novelty / NOVELTY_REF) ** novelty_power
+                                 x (unexplained statements / LENGTH_REF) ** length_power x horizon.
+    ``novelty_power`` is the main parameter: 0 makes the examples irrelevant, 1 is the calibrated model."""
+
+    novelty_power: float = 1.0
+    length_power: float = 1.0
+
+
+NOVELTY_REF = 0.5  # normalisers only: the novelty and plan length at which a family's rates are its base rates
+LENGTH_REF = 6
 PARSE_RATE = 0.03  # wrong colour / wrong size word, each, where the family reads one
-FORGET_RATE = 0.15  # the plan skips uncovering when the objects line shows a cloth or a basket
+FORGET_RATE = 0.5  # no uncovering, scaled by the distance to the nearest example that uncovers (1 without one)
 HELPER_RATE = 0.25  # the plan calls a helper it does not define (parse_function must supply it)
 SYNTAX_RATE = 0.02
 HELPER_FUNCTION_SLIP = 0.05  # parse_function writes a helper with an off-by-one
-
-# ---- prompt-dependent effects (fixed before calibration; never tuned afterwards) -------------------------
-RELEVANT_EXAMPLE = 0.6  # every skill the family needs appears in some example's code: concept, geometry x0.6
-COT_CUES = 0.7  # the examples carry '# Think:' reasoning comments: concept, geometry x0.7
-CURRICULUM_ORDER = 0.7  # the examples are ordered simple -> complex: concept, geometry x0.7
-REQUIREMENTS = 0.5  # the General Requirements section: parse errors x0.5, forgetting x0.6
-REQUIREMENTS_FORGET = 0.6
-UNCOVER_EXAMPLE = 0.5  # an example uncovers hidden objects: forgetting x0.5
-AXES = 0.8  # the axis table, for families that reason about directions: geometry x0.8
-REPAIR = 0.5  # a fresh plan written after feedback: every rate x0.5
-RELATIONAL = frozenset({"stack_relative", "move_area", "move_size_area", "bisector"})
 USES_COLOUR = frozenset({"stack_all", "stack_by_size", "stack_selected", "stack_relative", "alternating"})
 USES_SIZE = frozenset({"stack_by_size", "stack_selected", "move_size_area"})
 
@@ -102,48 +109,37 @@ def examples_of(text: str) -> list[str]:
     return [b for b in re.split(r"^# \d+\. .*$", body, flags=re.M) if b.strip()]
 
 
-def complexity(example: str) -> int:
-    """How complex an example reads: its code statements, counting loops and definitions twice."""
-    code = [ln for ln in example.splitlines() if ln.strip() and not ln.strip().startswith("#")]
-    return len(code) + sum(1 for ln in code if ln.lstrip().startswith(("for ", "def ", "while ")))
+def shown_examples(text: str) -> list[adapt.ShownExample]:
+    return [e for e in (adapt.read_example(b) for b in examples_of(text)) if e is not None]
 
 
-def prompt_effects(text: str, family: str) -> dict[str, float]:
-    """Multipliers on the base rates that the prompt text earns (docs/llm-stub.md, tabletop card)."""
-    examples = examples_of(text)
-    joined = "\n".join(examples)
-    reasoning = 1.0
-    if all(SKILL_CUES[s] in joined for s in FAMILY_SKILLS[family]):
-        reasoning *= RELEVANT_EXAMPLE
-    if "# Think:" in joined:
-        reasoning *= COT_CUES
-    ranks = [complexity(e) for e in examples]
-    if len(ranks) >= 3 and all(a <= b for a, b in zip(ranks, ranks[1:])):
-        reasoning *= CURRICULUM_ORDER
-    has_rules = "General Requirements" in sections(text)
-    geometry = reasoning * (AXES if family in RELATIONAL and "left: y-" in text else 1.0)
-    forget = (REQUIREMENTS_FORGET if has_rules else 1.0) * (UNCOVER_EXAMPLE if SKILL_CUES["cover"] in joined else 1.0)
-    return {"concept": reasoning, "geometry": geometry, "parse": REQUIREMENTS if has_rules else 1.0, "forget": forget}
-
-
-def draw_slips(rng, family: str, effects: dict[str, float], covers: bool, n_objects: int, scale: float = 1.0,
-               rates: dict | None = None) -> Slips:
-    """One sample's mistakes. Longer scenes err more (the horizon effect of the notes)."""
+def slip_rates(family: str, adaptation: adapt.Adaptation, plan_length: int, n_objects: int,
+               mechanism: Mechanism = Mechanism(), rates: dict | None = None) -> dict[str, float]:
+    """The probability of each slip for this prompt (docs/llm-stub.md, tabletop card, "Mechanism")."""
     concept, geometry = (rates or BASE_RATES)[family]
+    unexplained = max(1, plan_length - adaptation.explained)
     horizon = max(0.6, 1.0 + 0.04 * (n_objects - 6))
+    factor = ((adaptation.novelty / NOVELTY_REF) ** mechanism.novelty_power
+              * (unexplained / LENGTH_REF) ** mechanism.length_power * horizon)
+    return {"concept": min(0.95, concept * factor), "geometry": min(0.95, geometry * factor)}
+
+
+def draw_slips(rng, family: str, rates: dict[str, float], forget: float) -> Slips:
+    """One sample's mistakes."""
     return Slips(
-        colour=family in USES_COLOUR and rng.random() < PARSE_RATE * effects["parse"] * scale,
-        size=family in USES_SIZE and rng.random() < PARSE_RATE * effects["parse"] * scale,
-        geometry=rng.random() < min(0.95, geometry * effects["geometry"] * horizon * scale),
-        concept=rng.random() < min(0.95, concept * effects["concept"] * horizon * scale),
-        forget=covers and rng.random() < FORGET_RATE * effects["forget"] * scale,
+        colour=family in USES_COLOUR and rng.random() < PARSE_RATE,
+        size=family in USES_SIZE and rng.random() < PARSE_RATE,
+        geometry=rng.random() < rates["geometry"],
+        concept=rng.random() < rates["concept"],
+        forget=rng.random() < forget,
         helper=rng.random() < HELPER_RATE,
-        syntax=rng.random() < SYNTAX_RATE * scale,
+        syntax=rng.random() < SYNTAX_RATE,
     )
 
 
-def write_plan(text: str, rng, rates: dict | None = None) -> str:
-    """A complete code plan for the current task; a repair plan when the prompt carries residuals."""
+def write_plan(text: str, rng, rates: dict | None = None, mechanism: Mechanism = Mechanism()) -> str:
+    """A complete code plan for the current task: the family's skill, adapted from the nearest example, with
+    slips whose odds the prompt sets; a repair plan when the prompt carries residuals."""
     names, instruction = current_task(text)
     found = family_of(instruction)
     if found is None:
@@ -151,16 +147,22 @@ def write_plan(text: str, rng, rates: dict | None = None) -> str:
     family, slots = found
     feedback = sections(text).get("Feedback from the Previous Episodes", "")
     covers = any(kind_of(n) in ("cloth", "basket") for n in names)
-    scale = REPAIR if feedback else 1.0
     prefix = ""
     if feedback:
         kind, repaired = repair_plan(family, feedback, rng)
         if kind == "targeted":
             return f"```python\n{repaired}```\n"
         prefix = repaired  # "rebuild": clear the blocks first, then a fresh plan; "fresh": nothing to clear
-    slips = draw_slips(rng, family, prompt_effects(text, family), covers, len(names), scale, rates)
+    examples = shown_examples(text)
+    objects_line = f"objects = {names!r}"
+    adaptation = adapt.nearest(examples, instruction, objects_line, family)
     colours = sorted({colour_of(n) for n in names if kind_of(n) in ("block", "zone", "bowl")})
-    use_lmps = "parse_obj_name()" in sections(text).get("General Requirements", "")
+    use_lmps = adaptation.example is not None and adaptation.example.uses("parse_obj_name(")
+    clean = getattr(Writer(slots, Slips(), colours, covers, use_lmps), family)()
+    uncover = adapt.best_similarity(examples, instruction, objects_line, SKILL_CUES["cover"])
+    forget = FORGET_RATE * (1.0 - uncover) if covers else 0.0
+    rates_now = slip_rates(family, adaptation, adapt.statements(clean), len(names), mechanism, rates)
+    slips = draw_slips(rng, family, rates_now, forget)
     code = prefix + getattr(Writer(slots, slips, colours, covers, use_lmps), family)()
     if slips.syntax:
         code = break_syntax(code)
@@ -214,8 +216,9 @@ class ScriptedTabletopLLM:
 
     name = "scripted-tabletop-v1"
 
-    def __init__(self, rates: dict | None = None) -> None:
+    def __init__(self, rates: dict | None = None, mechanism: Mechanism = Mechanism()) -> None:
         self.rates = rates  # per-family (concept, geometry) rates; None: BASE_RATES (only calibration passes others)
+        self.mechanism = mechanism  # the calibrated model unless a sweep varies its parameters
 
     def complete(self, request: LLMRequest) -> LLMResponse:
         text = "\n".join(m.content for m in request.messages if m.role != "assistant")
@@ -230,7 +233,7 @@ class ScriptedTabletopLLM:
         if kitchen is not None:
             return kitchen
         if purpose == "code_plan":
-            return write_plan(text, rng, self.rates)
+            return write_plan(text, rng, self.rates, self.mechanism)
         if purpose == "parse_obj_name":
             return answer_parse_obj_name(text)
         if purpose == "parse_position":

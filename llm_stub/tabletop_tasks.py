@@ -50,7 +50,7 @@ SEEN = frozenset({"stack_all", "stack_by_size", "stack_by_colour", "stack_select
 
 # The skill a family needs and the code cue by which the stub recognises a relevant worked example.
 SKILL_CUES = {
-    "stack": "def stack_blocks", "colour": "target_color", "size": "startswith('big", "area": "search_area",
+    "stack": "def stack_blocks", "colour": "split(' ')[1]", "size": "startswith('big", "area": "search_area",
     "bowl": "'bowl'", "rotation": "get_obj_rot", "cover": "'cloth'", "pattern": "denormalize",
 }
 FAMILY_SKILLS = {

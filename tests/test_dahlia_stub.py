@@ -6,6 +6,7 @@ import json
 import pytest
 
 from llm_stub import tabletop as stub
+from llm_stub import tabletop_adapt as adapt
 from llm_stub.tabletop_plans import Slips, Writer, break_syntax
 from llm_stub.tabletop_repair import repair_plan
 from llm_stub.tabletop_tasks import colour_of, family_of, kind_of
@@ -78,16 +79,73 @@ def test_same_request_same_answer_and_the_answer_depends_only_on_the_request():
     assert len(stub.ScriptedTabletopLLM().complete(dataclasses.replace(request, n=3)).texts) == 3
 
 
-def test_prompt_effects_come_from_the_prompt_text():
-    _, full = planner_text("G3", 0, dahlia.FULL)
-    _, rand = planner_text("G3", 0, dahlia.RANDOM)
-    _, cap = planner_text("G3", 0, dahlia.CAP)
-    effects = {name: stub.prompt_effects(r.messages[1].content, "circle_zone") for name, r in
-               (("full", full), ("random", rand), ("cap", cap))}
-    assert effects["full"]["concept"] < effects["random"]["concept"] <= effects["cap"]["concept"]
-    assert effects["full"]["parse"] == effects["random"]["parse"] < effects["cap"]["parse"]
-    no_cot = full.messages[1].content.replace("# Think:", "#")
-    assert stub.prompt_effects(no_cot, "circle_zone")["concept"] > effects["full"]["concept"]
+def adaptation_of(request):
+    text = request.messages[1].content
+    names, instruction = stub.current_task(text)
+    return adapt.nearest(stub.shown_examples(text), instruction, f"objects = {names!r}", family_of(instruction)[0])
+
+
+def test_the_nearest_example_is_found_from_the_texts():
+    """A paraphrase of the task is the nearest example; an unseen structure is far from every example."""
+    _, request = planner_text("H", 0)
+    near = adaptation_of(request)
+    assert "bowl that shares its color" in near.example.instruction and near.skill_gap == 0
+    _, request = planner_text("G9", 0)
+    far = adaptation_of(request)
+    assert far.novelty > near.novelty + 0.3 and far.skill_gap == 1.0
+    assert adapt.cosine(adapt.words("stack the red blocks"), adapt.words("stack the red blocks")) == pytest.approx(1)
+    assert adapt.cosine(adapt.words("stack red"), adapt.words("bowls")) == 0
+
+
+def test_slip_rates_grow_with_novelty_and_unexplained_length_and_nothing_else():
+    example = adapt.ShownExample("objects = []", "x", "y = 1", reasoning=2)
+    near = adapt.Adaptation(example, 0.9, 0.0, 2)
+    far = adapt.Adaptation(example, 0.3, 0.5, 2)
+    unexplained = adapt.Adaptation(example, 0.9, 0.0, 0)
+    base = stub.slip_rates("stack_by_size", near, 6, 6)
+    assert stub.slip_rates("stack_by_size", far, 6, 6)["concept"] > base["concept"]
+    assert stub.slip_rates("stack_by_size", near, 12, 6)["concept"] > base["concept"]
+    assert stub.slip_rates("stack_by_size", unexplained, 6, 6)["concept"] == pytest.approx(base["concept"] * 6 / 4)
+    flat = stub.Mechanism(novelty_power=0.0)
+    assert stub.slip_rates("stack_by_size", far, 6, 6, flat) == stub.slip_rates("stack_by_size", near, 6, 6, flat)
+
+
+def test_reasoning_comments_and_similar_examples_change_the_rates_but_the_order_does_not():
+    _, full = planner_text("D", 0, dahlia.FULL)
+    text = full.messages[1].content
+    examples = stub.shown_examples(text)
+    names, instruction = stub.current_task(text)
+    line = f"objects = {names!r}"
+    with_cot = adapt.nearest(examples, instruction, line, "stack_selected")
+    stripped = [dataclasses.replace(e, reasoning=0) for e in examples]
+    assert adapt.nearest(stripped, instruction, line, "stack_selected").explained == 0 < with_cot.explained
+    reordered = adapt.nearest(list(reversed(examples)), instruction, line, "stack_selected")
+    assert (reordered.similarity, reordered.explained, reordered.example) == (
+        with_cot.similarity, with_cot.explained, with_cot.example)
+
+
+def test_the_stub_has_no_constant_keyed_to_a_variant_or_to_one_variants_prompt():
+    """No multiplier for CoT cues, curriculum order, a relevant example or a requirements section: the
+    names are gone and no rule looks up a section that only some variants' prompts have."""
+    from pathlib import Path
+    root = Path(__file__).resolve().parent.parent / "llm_stub"
+    sources = {p.name: p.read_text(encoding="utf-8") for p in root.glob("tabletop*.py")}
+    for name, source in sources.items():
+        for banned in ("COT_CUES", "CURRICULUM_ORDER", "RELEVANT_EXAMPLE", "REQUIREMENTS", "UNCOVER_EXAMPLE",
+                       "General Requirements", "Orientations", "# Think:\" in", "planner-only", "\"random\"",
+                       "\"cap\"", "\"full\""):
+            assert banned not in source, (name, banned)
+
+
+def test_measured_slip_frequencies_match_the_documented_rates():
+    """The model card's rates, measured: 4000 draws at fixed rates give their frequencies."""
+    from reference.rng import seeded_rng
+    rates = {"concept": 0.3, "geometry": 0.1}
+    draws = [stub.draw_slips(seeded_rng(0, "measure", i), "stack_by_size", rates, 0.2) for i in range(4000)]
+    for kind, want in (("concept", 0.3), ("geometry", 0.1), ("forget", 0.2), ("colour", stub.PARSE_RATE),
+                       ("size", stub.PARSE_RATE), ("helper", stub.HELPER_RATE), ("syntax", stub.SYNTAX_RATE)):
+        got = sum(getattr(d, kind) for d in draws) / len(draws)
+        assert abs(got - want) < 3 * (want * (1 - want) / len(draws)) ** 0.5 + 0.002, (kind, got, want)
 
 
 def test_reading_the_current_task_and_examples_from_both_prompt_layouts():
