@@ -216,19 +216,22 @@ class ScriptedTabletopLLM:
 
     name = "scripted-tabletop-v1"
 
-    def __init__(self, rates: dict | None = None, mechanism: Mechanism = Mechanism()) -> None:
+    def __init__(self, rates: dict | None = None, mechanism: Mechanism = Mechanism(),
+                 reporter_tolerance: float | None = None) -> None:
         self.rates = rates  # per-family (concept, geometry) rates; None: BASE_RATES (only calibration passes others)
         self.mechanism = mechanism  # the calibrated model unless a sweep varies its parameters
+        self.reporter_tolerance = reporter_tolerance  # None: tabletop_reporter.TOLERANCE (only its calibration varies it)
 
     def complete(self, request: LLMRequest) -> LLMResponse:
         text = "\n".join(m.content for m in request.messages if m.role != "assistant")
+        images = tuple(i for m in request.messages if m.role != "assistant" for i in m.images)
         texts = []
         for i in range(request.n):
             rng = seeded_rng(request.key(), request.seed, i, "scripted-tabletop")
-            texts.append(self._answer(request.purpose, text, rng))
+            texts.append(self._answer(request.purpose, text, rng, images))
         return LLMResponse(tuple(texts))
 
-    def _answer(self, purpose: str, text: str, rng) -> str:
+    def _answer(self, purpose: str, text: str, rng, images: tuple[str, ...] = ()) -> str:
         kitchen = _kitchen_answer(purpose, text, rng)  # the kitchen subtasks of DAHLIA Table V (issue 9)
         if kitchen is not None:
             return kitchen
@@ -241,7 +244,7 @@ class ScriptedTabletopLLM:
         if purpose == "parse_function":
             return answer_parse_function(text, rng)
         if purpose in ("report", "parse_completion"):
-            return tabletop_reporter.judge(text, sections(text))
+            return tabletop_reporter.judge(text, sections(text), images, self.reporter_tolerance)
         return ""
 
 

@@ -15,7 +15,12 @@ import json
 import math
 
 from llm_stub.tabletop_kitchen import KNOB_ON, TARGETS, _base, read
-from llm_stub.tabletop_reporter import read_view
+from llm_stub.tabletop_reporter import json_records
+
+
+def read_view(body: str) -> list[dict]:
+    """The structured camera records of a kitchen observation (one JSON object per line)."""
+    return [rec for rec in json_records(body) if isinstance(rec.get("position"), list)]
 
 REPORT_ROTATE_TOL = 12.0  # degrees
 REPORT_KNOB_TOL = 8.0

@@ -1,12 +1,15 @@
-"""The scripted reporter LMP (DAHLIA Sec. III-D): judges the after-observation against the instruction.
+"""The scripted reporter LMP (DAHLIA Sec. III-D): judges the outcome from the camera's pictures.
 
-It reads the structured camera view in its request (one JSON object per visible
-object; a VLM would read the PNGs attached to the same request) and answers with
-the schema of `reference.dahlia_report`. It judges only what it sees: a block under
-a cloth or a basket is unknown; a draped cloth (lying on something it cannot see)
-is reported as a cover to move away; a basket hides its contents without a trace.
-Structures (alternating stacks, grids, circles, lines, fixtures) are judged by eye
-with coarse tolerances, so it can be wrong in both directions, as the paper allows.
+Its only view of where things are is what the camera gives in the request: per
+snapshot an RGB image and a depth image (`llm_stub.tabletop_vision` finds the
+objects in them), plus the names perception lists and the execution result. So it
+cannot see a block under a cloth or under another block (it infers a stack's
+hidden members from its height), it confuses colours the render makes alike, and
+it misjudges positions by a pixel. A cloth standing on something is reported as a
+cover to move away. Its tolerances are its own, in units of the block edge it
+measures (`TOLERANCE`, calibrated once on the seen tasks A-J); it knows none of the
+checkers' constants. Structures are judged by eye from the records or, for the
+pyramid and the cube, from the height map.
 """
 
 from __future__ import annotations
@@ -14,34 +17,68 @@ from __future__ import annotations
 import json
 import math
 
+import numpy as np
+
+from llm_stub import tabletop_vision as vision
 from llm_stub.tabletop_tasks import AREAS, COOL, SIZES, WARM, family_of
 
-ZONE_MARGIN = 0.005
-EVEN_ANGLE = 0.25  # rad: how far a circle's gaps may differ from 2*pi/n before it looks uneven
-LINE_PITCH = 0.08
+# The one calibrated parameter (`lhref bench dahlia-reporter-calibrate`, A-J only): how far, in block edges,
+# a position may be from where it should be and still look right.
+TOLERANCE = 0.25  # grid 0.25-1.5: 95.0% at 0.25-1.0, 94.5% at 1.5 (ties: the strictest)
+DEFAULT_EDGE = vision.PRIOR_EDGE  # when the picture shows no single block
 
 
-def read_view(body: str) -> list[dict]:
-    objects = []
+def json_records(body: str) -> list[dict]:
+    """The JSON objects with a "name" among an observation's lines (other lines are skipped)."""
+    records = []
     for line in body.splitlines():
         try:
             rec = json.loads(line)
         except ValueError:
             continue
-        if isinstance(rec, dict) and isinstance(rec.get("name"), str) and isinstance(rec.get("position"), list):
-            objects.append(rec)
-    return objects
+        if isinstance(rec, dict) and isinstance(rec.get("name"), str):
+            records.append(rec)
+    return records
 
 
-def judge(text: str, found: dict[str, str]) -> str:
+def read_names(body: str) -> list[str]:
+    return [rec["name"] for rec in json_records(body)]
+
+
+def snapshots(found: dict[str, str], images: tuple[str, ...]):
+    """(before, after) perceived from the request's four image parts, or None when they are missing."""
+    before_text = found.get("Observation Before Execution", "")
+    after_text = found.get("Observation After Execution", found.get("Context", ""))
+    camera = vision.read_camera(after_text) or vision.read_camera(before_text)
+    if camera is None or len(images) < 4:
+        return None
+    try:
+        pictures = [vision.decode_png(vision.png_from_data_url(u)) for u in images[-4:]]
+    except (ValueError, OSError, IndexError):
+        return None
+    before = vision.perceive(pictures[0], pictures[1], camera, read_names(before_text))
+    after = vision.perceive(pictures[2], pictures[3], camera, read_names(after_text), before)
+    return before, after
+
+
+def judge(text: str, found: dict[str, str], images: tuple[str, ...] = (), tolerance: float | None = None) -> str:
     instruction = found.get("Task Instruction", found.get("Goal", "")).strip()
-    after = read_view(found.get("Observation After Execution", found.get("Context", "")))
-    before = read_view(found.get("Observation Before Execution", "")) or after
     family = family_of(instruction)
-    if family is None or not after:
+    seen = snapshots(found, images)
+    if family is None or seen is None:
         return json.dumps({"success": False, "residuals": []})
-    residuals = covers(after) + JUDGES[family[0]](family[1], before, after)
+    before, after = seen
+    seen_zones = {r["name"] for r in after.records if r["kind"] == "zone"}
+    after.records += [r for r in before.records if r["kind"] == "zone" and r["name"] not in seen_zones]  # fixed paint
+    global _TOL
+    _TOL = (TOLERANCE if tolerance is None else tolerance) * (after.edge or before.edge or DEFAULT_EDGE)
+    _SNAP["after"] = after
+    residuals = covers(after.records) + JUDGES[family[0]](family[1], before.records, after.records)
     return json.dumps({"success": not residuals, "residuals": residuals}, sort_keys=True)
+
+
+_TOL = TOLERANCE * DEFAULT_EDGE  # the current judgement's tolerance in metres
+_SNAP: dict = {}  # the current judgement's after-snapshot (height map for the grid judges)
 
 
 # ---- what the reporter can see ----------------------------------------------------------------------
@@ -62,20 +99,20 @@ def residual(o, action, target) -> dict:
 
 
 def covers(view) -> list[dict]:
-    """A cloth lying on something the camera cannot see hides it: it must be moved away first."""
+    """A cloth standing on something the camera cannot see hides it: it must be moved away first."""
     return [residual(o, "moved", "a free position to uncover what lies beneath") for o in of(view, "cloth")
-            if o.get("level", 0) >= 1 and not o.get("rests_on")]
+            if o.get("level", 0) >= 1]
 
 
 def in_zone(o, zone) -> bool:
     dx, dy = o["position"][0] - zone["position"][0], o["position"][1] - zone["position"][1]
     c, s = math.cos(-zone.get("yaw", 0.0)), math.sin(-zone.get("yaw", 0.0))
-    half = zone.get("size", 0.1) / 2 + ZONE_MARGIN
+    half = zone.get("size", 0.1) / 2 + _TOL / 4
     return abs(c * dx - s * dy) <= half and abs(s * dx + c * dy) <= half
 
 
 def stacked_in(o, zone, view) -> bool:
-    """In the zone and resting on the zone's stack all the way down."""
+    """In the zone and resting on the zone's stack all the way down (hidden members inferred from the height)."""
     by_name = {v["name"]: v for v in view}
     seen = set()
     while o is not None and o["name"] not in seen:
@@ -109,9 +146,9 @@ def zone_of(view, colour):
 
 
 def in_area(o, name) -> bool:
+    """Inside the area's box, give or take the tolerance."""
     x0, y0, x1, y1 = AREAS[name]
-    cx, cy, hx, hy = (x0 + x1) / 2, (y0 + y1) / 2, (x1 - x0) * 0.6, (y1 - y0) * 0.6
-    return abs(o["position"][0] - cx) <= hx and abs(o["position"][1] - cy) <= hy
+    return x0 - _TOL <= o["position"][0] <= x1 + _TOL and y0 - _TOL <= o["position"][1] <= y1 + _TOL
 
 
 def strictly_in_area(o, name) -> bool:
@@ -168,7 +205,7 @@ def _move_size(slots, before, after):
 
 
 def in_bowl(b, bowl) -> bool:
-    return b.get("level", 0) > bowl.get("level", 0) and math.dist(xy(b), xy(bowl)) <= bowl.get("size", 0.12) / 2
+    return math.dist(xy(b), xy(bowl)) <= bowl.get("diameter", bowl.get("size", 0.1)) / 2
 
 
 def _bowls_matching(slots, before, after):
@@ -224,45 +261,51 @@ def _majority_blocks(blocks):
     return [b for b in blocks if b["color"] == colour]
 
 
-PITCH = 0.042
-GRIDS = {"pyramid": [(i * PITCH, j * PITCH, 0) for i in (-1, 0, 1) for j in (-1, 0, 1)]
-         + [(i * PITCH / 2, j * PITCH / 2, 1) for i in (-1, 1) for j in (-1, 1)] + [(0.0, 0.0, 2)],
-         "cube": [(i * PITCH / 2, j * PITCH / 2, k) for k in (0, 1) for i in (-1, 1) for j in (-1, 1)]}
-
-
-def aligned(o, yaw) -> bool:
-    diff = (o.get("yaw", 0.0) - yaw) % (math.pi / 2)
-    return min(diff, math.pi / 2 - diff) <= math.radians(15)
+def _edge() -> float:
+    snap = _SNAP.get("after")
+    return (snap.edge if snap is not None and snap.edge else DEFAULT_EDGE)
 
 
 def _look_grid(name):
-    """Level by level: as many blocks as the layout has, at the layout's distances from the zone centre,
-    turned with the zone (a VLM sees gaps and skewed blocks)."""
+    """From the height map: the footprint at each level should be a square of that many blocks a side
+    (pyramid 3, 2, 1; cube 2, 2), centred on the zone (a VLM sees a lopsided or missing level)."""
+    sides = {"pyramid": (3, 2, 1), "cube": (2, 2)}[name]
+
     def look(slots, after, blocks):
         zones = of(after, "zone")
-        mine = _majority_blocks(blocks)
-        if not zones:
+        snap = _SNAP.get("after")
+        if not zones or snap is None:
             return False
-        zone, layout = zones[0], GRIDS[name]
-        for level in sorted({s[2] for s in layout}):
-            want = sorted(math.hypot(x, y) for x, y, k in layout if k == level)
-            have = sorted(math.dist(xy(b), xy(zone)) for b in mine if b.get("level") == level)
-            if len(have) != len(want) or any(abs(a - b) > 0.012 for a, b in zip(want, have)):
+        edge, zone = _edge(), zones[0]
+        heights, cam = snap.heights, snap.camera
+        for level, side in enumerate(sides):
+            region = np.argwhere(heights >= (level + 0.5) * edge * 1000.0)
+            if not len(region):
                 return False
-        return all(aligned(b, zone.get("yaw", 0.0)) for b in mine)
+            want = (side * edge * cam.px_per_m) ** 2
+            near = region[np.hypot(*(np.array(cam.to_table(region[:, 0], region[:, 1])) -
+                                     np.array(xy(zone))[:, None])) <= (side * edge + _TOL)]
+            if abs(len(near) - want) > 0.3 * want:
+                return False
+            cx, cy = cam.to_table(near[:, 0].mean(), near[:, 1].mean())
+            if math.dist((cx, cy), xy(zone)) > _TOL:
+                return False
+        return not np.any(heights >= (len(sides) + 0.5) * edge * 1000.0)
     return look
 
 
 def _ring_ok(blocks, centre, colours) -> bool:
+    edge = _edge()
     if len(blocks) < 3 or any(b.get("level", 0) != 0 for b in blocks):
         return False
     radii = [math.dist(xy(b), centre) for b in blocks]
-    if max(radii) - min(radii) > 0.02 or min(radii) < 0.03:
+    if max(radii) - min(radii) > 2 * _TOL or min(radii) < edge:
         return False
     ring = sorted(blocks, key=lambda b: math.atan2(b["position"][1] - centre[1], b["position"][0] - centre[0]))
     angles = [math.atan2(b["position"][1] - centre[1], b["position"][0] - centre[0]) for b in ring]
     gaps = [(angles[(i + 1) % len(ring)] - angles[i]) % (2 * math.pi) for i in range(len(ring))]
-    if max(abs(g - 2 * math.pi / len(ring)) for g in gaps) > EVEN_ANGLE:
+    step = 2 * math.pi / len(ring)
+    if max(abs(g - step) for g in gaps) * sum(radii) / len(radii) > 2 * _TOL:  # an arc off by more than that
         return False
     return colours is None or all(ring[i]["color"] != ring[(i + 1) % len(ring)]["color"] for i in range(len(ring)))
 
@@ -283,38 +326,36 @@ def _look_concentric(slots, after, blocks):
     c = xy(zones[0])
     if not (_ring_ok(inner, c, None) and _ring_ok(outer, c, None)):
         return False
-    return min(math.dist(xy(b), c) for b in outer) - max(math.dist(xy(b), c) for b in inner) >= 0.04
+    return min(math.dist(xy(b), c) for b in outer) - max(math.dist(xy(b), c) for b in inner) >= _edge()
 
 
 def _look_line(slots, after, blocks):
+    """On the bisector of the two zones, evenly spaced with an edge's gap (the instruction's "near the block
+    size"), centred between the zones."""
     zones = of(after, "zone")[:2]
     if len(zones) < 2 or not blocks:
         return False
+    edge = _edge()
     (x1, y1), (x2, y2) = xy(zones[0]), xy(zones[1])
-    if any(abs(math.dist(xy(b), (x1, y1)) - math.dist(xy(b), (x2, y2))) > 0.02 for b in blocks):
+    if any(abs(math.dist(xy(b), (x1, y1)) - math.dist(xy(b), (x2, y2))) > 2 * _TOL for b in blocks):
         return False
     mx, my = (x1 + x2) / 2, (y1 + y2) / 2
     offsets = sorted(math.dist(xy(b), (mx, my)) * (1 if (xy(b)[0] - mx) * (y2 - y1) <= (xy(b)[1] - my) * (x2 - x1) else -1)
                      for b in blocks)
-    return all(abs((b - a) - LINE_PITCH) < 0.015 for a, b in zip(offsets, offsets[1:])) and abs(sum(offsets)) < 0.02 * len(offsets)
+    spacing_ok = all(abs((b - a) - 2 * edge) <= _TOL for a, b in zip(offsets, offsets[1:]))
+    return spacing_ok and abs(sum(offsets)) / len(offsets) <= _TOL
 
 
 def _look_fixtures(slots, after, blocks):
-    """Every slot (0,0), (a,0), (0,a) in the fixture's frame holds a block; three colours per fixture."""
-    a = 0.04
+    """Every fixture holds three blocks of three colours inside its L (the slots in its frame, a = the edge)."""
+    edge = _edge()
     for fx in of(after, "fixture"):
         c, s = math.cos(fx.get("yaw", 0.0)), math.sin(fx.get("yaw", 0.0))
         ox, oy = xy(fx)
-        colours = set()
-        for lx, ly in ((0.0, 0.0), (a, 0.0), (0.0, a)):
-            spot = (ox + c * lx - s * ly, oy + s * lx + c * ly)
-            near = [b for b in blocks if math.dist(xy(b), spot) <= 0.015 and b.get("level", 0) == 0]
-            if not near:
-                return False
-            colours.add(near[0]["color"])
-        if len(colours) < 3:
+        held = [b for b in blocks if b.get("level", 0) == 0 and math.dist(xy(b), (ox, oy)) <= 2 * edge]
+        if len(held) < 3 or len({b["color"] for b in held[:3]}) < 3:
             return False
-    return True
+    return bool(of(after, "fixture"))
 
 
 def _groups(slots, before, after):

@@ -39,9 +39,9 @@ class DahliaWorld(Protocol):
 
     def object_names(self) -> list[str]: ...
 
-    def observe(self) -> dict: ...  # camera view: {"objects": [...]} (the reporter's structured input)
+    def observe(self) -> dict: ...  # what perception states in text: {"camera": str?, "objects": [...]}
 
-    def image(self) -> str | None: ...  # a PNG data URL for a VLM reporter, or None
+    def images(self) -> tuple[str, ...]: ...  # the camera's snapshot as PNG data URLs (RGB, depth), or ()
 
 
 @dataclass(frozen=True)
@@ -288,8 +288,11 @@ def _defines(source: str, name: str) -> bool:
 
 
 def observation_text(view: dict) -> str:
-    """The camera view as the reporter reads it: one JSON object per visible object, in obj_id order."""
-    return "\n".join(json.dumps(o, sort_keys=True) for o in view.get("objects", ())) or "(nothing visible)"
+    """An observation as the reporter reads it: the camera's description (its images come as image parts),
+    then one JSON object per object that perception names, in obj_id order."""
+    lines = [f"camera: {view['camera']}"] if view.get("camera") else []
+    lines += [json.dumps(o, sort_keys=True) for o in view.get("objects", ())]
+    return "\n".join(lines) or "(nothing visible)"
 
 
 def execution_text(status: str, error: dict | None, n_actions: int) -> str:
@@ -334,7 +337,7 @@ def run_dahlia(world: DahliaWorld, interface: PlanInterface, llm: LLM, variant: 
     episodes = config.max_episodes if variant.closed_loop else 1
     for number in range(1, episodes + 1):
         before = world.observe()
-        images = tuple(i for i in (world.image(),) if i)
+        images = tuple(world.images())
         request = planner_request(variant, doc, arranged, world.object_names(), world.instruction,
                                   feedback if variant.closed_loop else (), config.seed,
                                   previous_code if variant.closed_loop else "")
@@ -347,7 +350,7 @@ def run_dahlia(world: DahliaWorld, interface: PlanInterface, llm: LLM, variant: 
             break
         record = _execute(code, callables, interface, lmps, doc, config, number)
         after = world.observe()
-        images += tuple(i for i in (world.image(),) if i)
+        images += tuple(world.images())
         execution = execution_text(record.status, record.error, len(record.actions))
         verdict = report(llm, doc, arranged, world.instruction, code, execution, before, after, images, config.seed,
                          variant.cot)

@@ -28,8 +28,8 @@ class ToyWorld:
     def observe(self):
         return {"objects": [{"name": n, "position": p} for n, p in sorted(self.pos.items())]}
 
-    def image(self):
-        return None
+    def images(self):
+        return ()
 
     def put_first_on_second(self, obj1, obj2):
         """put_first_on_second(obj1, obj2) -> None

@@ -2,6 +2,7 @@
 
 import dataclasses
 import json
+import math
 
 import pytest
 
@@ -12,7 +13,7 @@ from llm_stub.tabletop_repair import repair_plan
 from llm_stub.tabletop_tasks import colour_of, family_of, kind_of
 from reference import dahlia
 from reference.harness.tabletop import TabletopWorld, plan_interface, tabletop_env
-from reference.llm import LLMRequest, chat
+from reference.llm import LLMRequest, Message, chat
 from reference.sandbox import run_plan
 from worlds.tabletop import TASK_NAMES
 
@@ -179,36 +180,109 @@ class _NoSkip:
         return 0.99
 
 
-@pytest.mark.parametrize("task", TASK_NAMES)
-def test_reporter_confirms_the_oracles_result_and_rejects_the_initial_scene(task):
-    for seed in (0, 1):
-        env = tabletop_env(task, seed)
-        world = TabletopWorld(env)
-        before = world.observe()
-        verdict_before = _judge(env.instruction, before, before)
-        env.run_oracle()
-        after = world.observe()
-        verdict = _judge(env.instruction, before, after)
-        if env.success():
-            assert verdict["success"], (seed, verdict["residuals"][:2])
-        assert not verdict_before["success"] and verdict_before["residuals"]
+def snapshot(env):
+    world = TabletopWorld(env)
+    return world.observe(), world.images()
 
 
 def _judge(instruction, before, after):
+    """The reporter's answer for two snapshots (observation text, images) of a scene."""
+    (view_before, images_before), (view_after, images_after) = before, after
     text = dahlia.prompts.reporter_prompt("", dahlia.arrange_examples(dahlia.CURRICULUM, dahlia.FULL, 0), instruction,
-                                          "", "status ok", dahlia.observation_text(before),
-                                          dahlia.observation_text(after))
-    answer = stub.ScriptedTabletopLLM().complete(LLMRequest(chat("r", text), "report")).texts[0]
-    return json.loads(answer)
+                                          "", "status ok", dahlia.observation_text(view_before),
+                                          dahlia.observation_text(view_after))
+    request = LLMRequest((Message("system", "r"), Message("user", text, images_before + images_after)), "report")
+    return json.loads(stub.ScriptedTabletopLLM().complete(request).texts[0])
+
+
+def test_reporter_mostly_confirms_the_oracles_result_and_rejects_the_initial_scenes():
+    """It perceives, so it errs: over A-J and G1-G10, seeds 0-2, it confirms most scenes the oracle solved
+    and rejects every initial scene that is not already done."""
+    confirmed = solved = rejected = 0
+    for task in TASK_NAMES:
+        for seed in range(3):
+            env = tabletop_env(task, seed)
+            before = snapshot(env)
+            initially_done = env.success()
+            if not initially_done:
+                rejected += not _judge(env.instruction, before, before)["success"]
+            env.run_oracle()
+            if env.success():
+                solved += 1
+                confirmed += _judge(env.instruction, before, snapshot(env))["success"]
+    assert rejected == 60
+    assert confirmed >= 0.7 * solved, (confirmed, solved)
+
+
+def test_reporter_without_pictures_cannot_confirm_anything():
+    env = tabletop_env("A", 0)
+    env.run_oracle()
+    view, _ = snapshot(env)
+    assert _judge(env.instruction, (view, ()), (view, ())) == {"success": False, "residuals": []}
 
 
 def test_reporter_does_not_see_hidden_blocks_but_reports_a_draped_cloth():
     env = tabletop_env("A", 2)  # a cloth hides the yellow block
-    view = TabletopWorld(env).observe()
-    verdict = _judge(env.instruction, view, view)
+    shot = snapshot(env)
+    verdict = _judge(env.instruction, shot, shot)
     assert all("yellow" not in r["object"] for r in verdict["residuals"])
     assert verdict["residuals"][0]["object"] == "gray cloth with obj_id 6"
     assert verdict["residuals"][0]["action"] == "moved"
+
+
+def test_perceived_positions_are_within_a_pixel_or_two_of_the_truth():
+    from llm_stub import tabletop_vision as vision
+    env = tabletop_env("F", 3)
+    view, images = snapshot(env)
+    camera = vision.read_camera(dahlia.observation_text(view))
+    rgb, depth = (vision.decode_png(vision.png_from_data_url(u)) for u in images)
+    seen = vision.perceive(rgb, depth, camera, env.api.get_obj_names())
+    truth = {o["name"]: o["position"] for o in env.scene()["objects"]}
+    blocks = [r for r in seen.records if r["kind"] == "block"]
+    assert blocks and rgb.shape[:2] == depth.shape
+    for r in blocks:  # names may be swapped between blocks of one colour: compare with the nearest such block
+        near = min(math.dist(r["position"][:2], p[:2]) for n, p in truth.items() if " block " in n)
+        assert near <= 2.0 / camera.px_per_m
+
+
+def test_png_decoder_reads_every_filter_type():
+    """The reporter's PNG reader undoes all five row filters (our camera writes filter 0 only)."""
+    import struct
+    import zlib
+    from llm_stub import tabletop_vision as vision
+    from worlds.tabletop.png import _chunk
+    rows = [bytes([0, 10, 20, 30, 40, 50, 60]), bytes([1, 10, 20, 30, 1, 1, 1]), bytes([2, 5, 5, 5, 5, 5, 5]),
+            bytes([3, 0, 0, 0, 0, 0, 0]), bytes([4, 1, 2, 3, 4, 5, 6])]
+    png = (b"\x89PNG\r\n\x1a\n" + _chunk(b"IHDR", struct.pack(">IIBBBBB", 2, 5, 8, 2, 0, 0, 0))
+           + _chunk(b"IDAT", zlib.compress(b"".join(rows))) + _chunk(b"IEND", b""))
+    image = vision.decode_png(png)
+    assert image[0].tolist() == [[10, 20, 30], [40, 50, 60]]
+    assert image[1].tolist() == [[10, 20, 30], [11, 21, 31]]  # Sub
+    assert image[2].tolist() == [[15, 25, 35], [16, 26, 36]]  # Up
+    assert image[3].tolist() == [[7, 12, 17], [11, 19, 26]]  # Average: prev // 2 + left // 2
+    assert image[4, 0].tolist() == [8, 14, 20]  # Paeth with nothing on the left: the pixel above
+
+
+def test_the_reporter_knows_none_of_the_checkers_constants():
+    """Its modules import no world and contain no number the task checkers use (pitches, tolerances,
+    thresholds, area scale), so it cannot judge by the checkers' own rules."""
+    import ast
+    import importlib
+    from pathlib import Path
+    checker_values = set()
+    for name in ("goals", "generated_structures", "generated_circles", "original_stacking", "skills", "scene"):
+        module = importlib.import_module(f"worlds.tabletop.tasks.{name}")
+        checker_values |= {round(float(v), 6) for k, v in vars(module).items()
+                           if k.isupper() and isinstance(v, float) and any(w in k for w in ("TOLERANCE", "PITCH", "SCALE", "THRESHOLD"))}
+    assert {0.042, 0.08, 0.015, 1.2} <= checker_values
+    root = Path(__file__).resolve().parent.parent / "llm_stub"
+    for path in (root / "tabletop_reporter.py", root / "tabletop_vision.py"):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        numbers = {round(float(n.value), 6) for n in ast.walk(tree)
+                   if isinstance(n, ast.Constant) and isinstance(n.value, float)}
+        assert not numbers & checker_values, (path.name, numbers & checker_values)
+        imported = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module}
+        assert not {m for m in imported if m.startswith("worlds")}
 
 
 def test_lmp_answers():

@@ -10,7 +10,7 @@ import pytest
 from llm_stub import tabletop as stub
 from llm_stub import tabletop_kitchen as kitchen_stub
 from llm_stub.tabletop_kitchen import TARGETS, read, skill
-from llm_stub.tabletop_reporter import read_view
+from llm_stub.tabletop_kitchen_reporter import read_view
 from reference import dahlia
 from reference.cli import main
 from reference.harness.kitchen import kitchen_env, plan_interface

@@ -19,10 +19,12 @@ FRAME_DOC = ("workspace x in [0.25, 0.75], y in [-0.5, 0.5] metres; areas as [x_
 
 
 class TabletopWorld:
-    """`dahlia.DahliaWorld` over a reset `TabletopEnv`: instruction, perception, camera view, optional PNG."""
+    """`dahlia.DahliaWorld` over a reset `TabletopEnv`, as DAHLIA's reporter perceives it (Sec. III-D): the
+    names perception gives, and each snapshot as the camera's RGB and depth images (always attached: they
+    are the reporter's only view of where things are). `--render DIR` also writes a labelled picture."""
 
     def __init__(self, env, images: bool = False, render_dir: Path | None = None) -> None:
-        self.env, self.images, self.render_dir, self.shots = env, images, render_dir, 0
+        self.env, self.render_dir, self.shots = env, render_dir, 0
 
     @property
     def instruction(self) -> str:
@@ -32,20 +34,22 @@ class TabletopWorld:
         return self.env.api.get_obj_names()
 
     def observe(self) -> dict:
-        return self.env.scene()
+        from worlds.tabletop.depth import camera_doc
+        return {"camera": camera_doc(), "objects": [{"name": n} for n in self.env.api.get_obj_names()]}
 
-    def image(self) -> str | None:
-        if not (self.images or self.render_dir):
-            return None
-        png = self.env.render_png()
+    def images(self) -> tuple[str, ...]:
+        from llm_stub.openai_compat import png_data_url
+        from worlds.tabletop.depth import CAMERA_PX_PER_M, depth_png
+        from worlds.tabletop.render import render_png
+        self.save_render()
+        world = self.env.world
+        return (png_data_url(render_png(world, CAMERA_PX_PER_M, labels=False)), png_data_url(depth_png(world)))
+
+    def save_render(self) -> None:
         if self.render_dir is not None:  # before/after of each episode: shot 1, 2 = episode 1; 3, 4 = episode 2 ...
             self.shots += 1
             episode, moment = (self.shots + 1) // 2, ("before" if self.shots % 2 else "after")
-            (self.render_dir / f"episode-{episode}-{moment}.png").write_bytes(png)
-        if not self.images:
-            return None
-        from llm_stub.openai_compat import png_data_url
-        return png_data_url(png)
+            (self.render_dir / f"episode-{episode}-{moment}.png").write_bytes(self.env.render_png())
 
 
 def api_callables(api) -> dict:

@@ -109,7 +109,7 @@ class ReplayLLM:
 
 class RecordingWorld:
     def __init__(self, inner) -> None:
-        self.inner, self.names, self.views = inner, [], []
+        self.inner, self.names, self.views, self.snapshots = inner, [], [], []
 
     @property
     def instruction(self) -> str:
@@ -123,13 +123,16 @@ class RecordingWorld:
         self.views.append(_plain(self.inner.observe()))
         return self.views[-1]
 
-    def image(self):
-        return None
+    def images(self):
+        self.snapshots.append(list(self.inner.images()))
+        return tuple(self.snapshots[-1])
 
 
 class ReplayWorld:
-    def __init__(self, instruction: str, names: list[list[str]], views: list[dict]) -> None:
+    def __init__(self, instruction: str, names: list[list[str]], views: list[dict],
+                 snapshots: list[list[str]] = ()) -> None:
         self._instruction, self.names, self.views = instruction, list(names), list(views)
+        self.snapshots = [list(s) for s in snapshots]
 
     @property
     def instruction(self) -> str:
@@ -141,5 +144,5 @@ class ReplayWorld:
     def observe(self):
         return self.views.pop(0) if self.views else {"objects": []}
 
-    def image(self):
-        return None
+    def images(self):
+        return tuple(self.snapshots.pop(0)) if self.snapshots else ()

@@ -224,7 +224,8 @@ def run_episode(data: dict) -> dict:
     replay_llm = ReplayLLM(llm)
     cfg = dahlia.Config(max_episodes=int(config["max_episodes"]), function_depth=int(config["function_depth"]),
                         seed=int(config["seed"]))
-    result = dahlia.run_dahlia(ReplayWorld(instruction, world["object_names"], world["views"]), interface, replay_llm,
+    result = dahlia.run_dahlia(ReplayWorld(instruction, world["object_names"], world["views"],
+                                                       world.get("images", [])), interface, replay_llm,
                                _variant(variant), cfg, arranged=[(str(t), str(x)) for t, x in examples])
     episodes = []
     for e in result.episodes:
@@ -279,6 +280,7 @@ def _record(task: str, seed: int, variant: dahlia.Variant, llm) -> dict:
             "examples": [list(p) for p in arranged], "api_docs": docs, "action_names": sorted(interface.action_names),
             "frame_doc": interface.frame_doc, "instruction": world.instruction,
             "world": {"object_names": recording_world.names, "views": recording_world.views,
+                      "images": recording_world.snapshots,
                       "api": recorder_api.transcript},
             "llm": recording_llm.transcript}
 

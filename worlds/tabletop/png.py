@@ -26,3 +26,16 @@ def decode_png_size(data: bytes) -> tuple[int, int]:
     if data[:8] != b"\x89PNG\r\n\x1a\n" or data[12:16] != b"IHDR":
         raise ValueError("not a PNG")
     return struct.unpack(">II", data[16:24])
+
+
+def encode_gray16_png(width: int, height: int, values) -> bytes:
+    """Encode `values` (height rows of width unsigned 16-bit samples, top row first) as a greyscale PNG."""
+    if len(values) != width * height:
+        raise ValueError("sample buffer does not match the image size")
+    rows = []
+    for r in range(height):
+        row = values[r * width:(r + 1) * width]
+        rows.append(b"\x00" + struct.pack(f">{width}H", *row))
+    header = struct.pack(">IIBBBBB", width, height, 16, 0, 0, 0, 0)
+    return (b"\x89PNG\r\n\x1a\n" + _chunk(b"IHDR", header) + _chunk(b"IDAT", zlib.compress(b"".join(rows), 9))
+            + _chunk(b"IEND", b""))

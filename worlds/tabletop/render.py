@@ -28,13 +28,13 @@ DIGITS = {
 
 
 class Canvas:
-    def __init__(self, width: int, height: int, color: tuple[int, int, int]):
-        self.width, self.height = width, height
+    def __init__(self, width: int, height: int, color: tuple[int, int, int], px_per_m: float = PX_PER_M):
+        self.width, self.height, self.px_per_m = width, height, px_per_m
         self.pixels = bytearray(bytes(color) * (width * height))
 
     def to_px(self, x: float, y: float) -> tuple[float, float]:
         """Table (x, y) -> image (column, row)."""
-        return (y - frame.Y_MIN) * PX_PER_M, (x - frame.X_MIN) * PX_PER_M
+        return (y - frame.Y_MIN) * self.px_per_m, (x - frame.X_MIN) * self.px_per_m
 
     def set(self, col: int, row: int, color) -> None:
         if 0 <= col < self.width and 0 <= row < self.height:
@@ -88,11 +88,15 @@ def _shade(color, factor: float):
     return tuple(max(0, min(255, int(c * factor))) for c in color)
 
 
-def render_png(world: World) -> bytes:
-    """PNG bytes of the current scene as the camera sees it (hidden objects are not drawn)."""
-    width = int(round((frame.Y_MAX - frame.Y_MIN) * PX_PER_M))
-    height = int(round((frame.X_MAX - frame.X_MIN) * PX_PER_M))
-    canvas = Canvas(width, height, TABLE)
+def image_size(px_per_m: float) -> tuple[int, int]:
+    return int(round((frame.Y_MAX - frame.Y_MIN) * px_per_m)), int(round((frame.X_MAX - frame.X_MIN) * px_per_m))
+
+
+def render_png(world: World, px_per_m: float = PX_PER_M, labels: bool = True) -> bytes:
+    """PNG bytes of the current scene as the camera sees it (hidden objects are not drawn).
+    ``labels`` writes each stacked object's level as a digit (for people; a camera shows none)."""
+    width, height = image_size(px_per_m)
+    canvas = Canvas(width, height, TABLE, px_per_m)
     canvas.line((0.5, frame.Y_MIN), (0.5, frame.Y_MAX), _shade(TABLE, 0.9))
     canvas.line((frame.X_MIN, 0.0), (frame.X_MAX, 0.0), _shade(TABLE, 0.9))
     visible = world.visible_objects()
@@ -113,6 +117,6 @@ def render_png(world: World) -> bytes:
         else:
             canvas.fill(footprints(obj)[0], _shade(rgb, 1.0 - 0.12 * min(obj.level, 5)))
             canvas.outline(footprints(obj)[0], OUTLINE, 1)
-        if obj.level > 0 and obj.kind in ("block", "ball", "bowl"):
+        if labels and obj.level > 0 and obj.kind in ("block", "ball", "bowl"):
             canvas.digit_text(str(obj.level), obj.x, obj.y, OUTLINE)
     return encode_png(width, height, canvas.pixels)
