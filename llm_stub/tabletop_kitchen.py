@@ -8,7 +8,8 @@ Sec. IV names, at rates fixed a priori (never fitted to Table V; docs/llm-stub.m
 tabletop card, "Kitchen subtasks"): the wrong fixture of several alike (knob,
 switch, door, burner, block colour), the wrong direction (it skips reading the
 joint limits and guesses counter-clockwise, or turns a block the other way), and
-too small an amount. A plan written after reporter feedback errs at half the rate.
+too small an amount. A plan written after reporter feedback errs at the same rates (no constant is
+keyed to the feedback section, which only the closed-loop variant's prompts have).
 """
 
 from __future__ import annotations
@@ -44,7 +45,6 @@ WRONG_TARGET = {"knob": 0.06, "press": 0.03, "slide_on": 0.03, "swing": 0.03, "c
                 "rotate": 0.01}  # only where the scene holds several alike
 WRONG_DIRECTION = {"knob": 0.10, "swing": 0.08, "rotate": 0.04, "slide": 0.01, "slide_on": 0.02}
 TOO_SMALL = {"knob": 0.04, "rotate": 0.03, "swing": 0.02, "slide": 0.01, "slide_on": 0.02, "lift": 0.01}
-REPAIR = 0.5
 KNOB_ON = 45  # degrees
 LIFT_HEIGHT = 0.1
 
@@ -83,7 +83,7 @@ def _alike(names: list[str], target: str, verb: str) -> list[str]:
 def write_plan(names: list[str], instruction: str, feedback: str, rng) -> str:
     """A plan for the current task from its objects line and instruction; a targeted repair after feedback."""
     task, slots = read(instruction)
-    scale = REPAIR if feedback else 1.0
+    scale = 1.0  # the same odds with or without feedback
     if feedback:
         targeted = repair(feedback, names, rng, scale)
         if targeted:

@@ -24,7 +24,7 @@ from llm_stub.tabletop_tasks import AREAS, COOL, SIZES, WARM, family_of
 
 # The one calibrated parameter (`lhref bench dahlia-reporter-calibrate`, A-J only): how far, in block edges,
 # a position may be from where it should be and still look right.
-TOLERANCE = 0.25  # grid 0.25-1.5: 95.0% at 0.25-1.0, 94.5% at 1.5 (ties: the strictest)
+TOLERANCE = 0.25  # grid 0.25-1.5: 98.0% at 0.25-1.0, 97.5% at 1.5 (ties: the strictest)
 DEFAULT_EDGE = vision.PRIOR_EDGE  # when the picture shows no single block
 
 
@@ -241,7 +241,8 @@ def _alternating(slots, before, after):
         return []
     blocks = of(after, "block")
     stack = sorted((b for b in blocks if stacked_in(b, zone, after)), key=lambda b: b.get("level", 0))
-    good = len(stack) == len(blocks) and all((b["color"] == slots[1]) == (i % 2 == 0) for i, b in enumerate(stack))
+    good = len(stack) == len(blocks) and all((b["color"] == slots[1]) == (i % 2 == 0) for i, b in enumerate(stack)
+                                             if not b.get("inferred"))  # a hidden block's colour is unknown
     return [] if good else [residual(b, "stacked", zone["name"]) for b in blocks]
 
 

@@ -405,7 +405,8 @@ def _name(records: list[dict], parts: dict[str, tuple[str, str, str]], earlier: 
     for top in sorted((r for r in records if r["kind"] == "block" and r["level"] > 0), key=lambda r: -r["level"]):
         below = top
         for level in range(top["level"] - 1, -1, -1):
-            hidden = [n for n in free if parts[n][2] == "block" and (parts[n][0] in ("", top["size_name"]))]
+            hidden = sorted((n for n in free if parts[n][2] == "block" and parts[n][0] in ("", top["size_name"])),
+                            key=lambda n: parts[n][1] != top["color"])  # a guess: stacks tend to be one colour
             if not hidden:
                 break
             n = hidden[0]

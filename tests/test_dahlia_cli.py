@@ -117,3 +117,10 @@ def test_sandbox_run_of_a_non_utf8_file_is_a_one_line_error(tmp_path):
 def test_calibration_command_rejects_bad_seeds():
     proc = lhref("bench", "dahlia-calibrate", "--seeds", "0")
     assert proc.returncode == 2 and "--seeds must be at least 1" in proc.stderr
+
+
+def test_a_dead_planner_llm_is_an_error_exit_not_a_failed_task():
+    proc = lhref("dahlia", "--task", "A", "--llm", "openai:http://127.0.0.1:9", "--model", "m", "--json")
+    assert proc.returncode == 1 and "the planner LLM failed in episode 1" in proc.stderr
+    out = json.loads(proc.stdout)
+    assert out["error"] and out["episodes"][0]["status"] == "llm_error" and not out["reported_success"]
