@@ -71,7 +71,8 @@ def test_same_output_under_any_hash_seed():
     (["dahlia", "--task", "A", "--llm", "replay:does/not/exist.jsonl"], "cannot read recording"),
     (["dahlia", "--task", "A", "--max-episodes", "0"], "--max-episodes must be at least 1"),
     (["sandbox", "run", "does/not/exist.py", "--task", "A"], "No such file"),
-    (["bench", "table3", "--seeds", "0"], "--seeds must be at least 1"),
+    (["bench", "table3", "--seeds", "0"], "--seeds must be in 1..1000000"),
+        (["bench", "table3", "--seeds", "1000001"], "the in-context examples' scenes use the seeds above"),
     (["bench", "table4", "--variants", "full,best"], "unknown variant best"),
 ])
 def test_bad_arguments_are_one_line_errors_with_exit_2(args, message):
@@ -118,3 +119,10 @@ def test_sandbox_run_of_a_non_utf8_file_is_a_one_line_error(tmp_path):
 def test_calibration_command_rejects_bad_seeds():
     proc = lhref("bench", "dahlia-calibrate", "--seeds", "0")
     assert proc.returncode == 2 and "--seeds must be at least 1" in proc.stderr
+
+
+def test_a_dead_planner_llm_is_an_error_exit_not_a_failed_task():
+    proc = lhref("dahlia", "--task", "A", "--llm", "openai:http://127.0.0.1:9", "--model", "m", "--json")
+    lines = proc.stderr.strip().splitlines()
+    assert proc.returncode == 2 and len(lines) == 1 and lines[0].startswith("lhref: error: ")
+    assert "127.0.0.1:9" in lines[0] and proc.stdout == ""  # no episode is printed as if it were a result

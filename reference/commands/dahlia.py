@@ -13,6 +13,7 @@ import sys
 
 from reference import dahlia
 from reference.commands import CommandError
+from reference.dahlia_examples import EXAMPLE_SEEDS
 from reference.harness import files
 from reference.harness.tabletop import make_llm, run_episode, tabletop_env
 
@@ -92,13 +93,21 @@ def _dahlia(args) -> int:
         print(json.dumps({"task": args.task, "seed": args.seed, "variant": args.variant,
                           "instruction": env.instruction, "success": success,
                           "reported_success": result.reported_success, "episodes": episodes,
-                          "llm_calls": llm.calls}, sort_keys=True))
-        return 0
+                          "llm_calls": llm.calls, "error": result.error}, sort_keys=True))
+        return _exit(result)
     print(f"Task {args.task} seed {args.seed} ({args.variant}): {env.instruction}")
     for i, e in enumerate(result.episodes, start=1):
         print("\n" + "\n".join(episode_account(i, e)))
     print(f"\nground truth: task {'done' if success else 'not done'} "
           f"(the reporter said {'done' if result.reported_success else 'not done'}); {plural(llm.calls, 'LLM call')}")
+    return _exit(result)
+
+
+def _exit(result) -> int:
+    """A planner LLM failure the loop recorded makes the run an error: one line on stderr, exit status 2."""
+    if result.error:
+        print(f"lhref: error: {result.error}", file=sys.stderr)
+        return 2
     return 0
 
 
@@ -142,8 +151,10 @@ def bench_rates(tasks, variants, seeds: int, progress=None, llm_factory=None) ->
             wins = 0
             for seed in range(seeds):
                 llm = llm_factory() if llm_factory else make_llm("scripted")
-                _, success, _ = run_episode(task, seed, variant, llm)
+                result, success, _ = run_episode(task, seed, variant, llm)
                 llm.check()  # an infrastructure failure is never scored as a failed episode
+                if result.error:  # nor is a planner LLM failure the loop recorded
+                    raise CommandError(f"{variant} {task} seed {seed}: {result.error}")
                 wins += success
             rates[variant][task] = round(100.0 * wins / seeds, 1)
             if progress:
@@ -160,8 +171,9 @@ def _split(spec: str, allowed, what: str) -> list[str]:
 
 
 def _bench(args) -> int:
-    if args.seeds < 1:
-        raise CommandError(f"--seeds must be at least 1, got {args.seeds}")
+    if not 1 <= args.seeds <= EXAMPLE_SEEDS.start:
+        raise CommandError(f"--seeds must be in 1..{EXAMPLE_SEEDS.start} (the in-context examples' scenes use the "
+                           f"seeds above), got {args.seeds}")
     all_tasks = TABLE3 + TABLE4
     tasks = _split(args.tasks, all_tasks, "task")
     variants = _split(args.variants, BENCH_ORDER, "variant")
