@@ -124,7 +124,8 @@ class OpenAICompatLLM:
             raise LLMError(f"openai: the response from {self.url} has no 'choices' list")
         texts, truncated = [], 0
         for i, choice in enumerate(choices):
-            content = choice.get("message", {}).get("content") if isinstance(choice, dict) else None
+            message = choice.get("message") if isinstance(choice, dict) else None
+            content = message.get("content") if isinstance(message, dict) else None
             if not isinstance(content, str):
                 raise LLMError(f"openai: choice {i} from {self.url} has no message content")
             texts.append(content)

@@ -226,3 +226,10 @@ def test_a_400_that_n_one_does_not_cure_is_reported(server):
     server.replies = [bad, bad]
     with pytest.raises(LLMError, match="propose_actions request: HTTP 400 from .*: the prompt is longer than the context"):
         client(server.url).complete(LLMRequest(chat("s", "u"), "propose_actions", n=3))
+
+
+@pytest.mark.parametrize("choice", [{"message": "text"}, {"message": None}, "text", {"message": {"content": 7}}])
+def test_a_malformed_choice_is_a_clear_error(server, choice):
+    server.replies = [(200, {}, {"choices": [choice]})]
+    with pytest.raises(LLMError, match="choice 0 from .* has no message content"):
+        client(server.url).complete(request())
