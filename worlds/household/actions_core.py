@@ -28,7 +28,7 @@ def is_seated(state: State) -> bool:
 def hand_holding(state: State, obj: int):
     """The relation by which the character holds `obj` (VirtualHome `_find_holding_hand`)."""
     for hand in HOLDS:
-        if obj in state.targets(state.char, hand):
+        if obj in state.targets_view(state.char, hand):
             return hand
     return None
 
@@ -36,7 +36,7 @@ def hand_holding(state: State, obj: int):
 def free_hand(state: State):
     """VirtualHome `_find_free_hand`: the right hand if empty, else the left, else None."""
     for hand in HOLDS:
-        if not state.targets(state.char, hand):
+        if not state.targets_view(state.char, hand):
             return hand
     return None
 

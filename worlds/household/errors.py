@@ -53,17 +53,31 @@ REASONS = (
 )
 
 
+_KNOWN_REASONS = frozenset(REASONS)
+
+
 class Failure(str):
     """Why an action did not execute: a `code` from `REASONS` and a human-readable `message`.
 
     It is a `str` ("code: message"), so it goes straight into prompts, logs and JSON, and it is
-    typed: callers branch on `.code`, never on the wording.
+    typed: callers branch on `.code`, never on the wording. (No per-instance dict: a search
+    makes thousands of these; `code` and `message` are read back from the text.)
     """
 
+    __slots__ = ()
+
     def __new__(cls, code: str, message: str):
-        if code not in REASONS:
+        if code not in _KNOWN_REASONS:
             raise ValueError(f"unknown failure code {code!r}")
-        failure = super().__new__(cls, f"{code}: {message}")
-        failure.code = code
-        failure.message = message
-        return failure
+        return super().__new__(cls, f"{code}: {message}")
+
+    @property
+    def code(self) -> str:
+        return self[:self.index(": ")]
+
+    @property
+    def message(self) -> str:
+        return self[self.index(": ") + 2:]
+
+    def __getnewargs__(self):
+        return (self.code, self.message)

@@ -64,6 +64,13 @@ class State:
             return found
         return tuple(self.graph.out.get(key, EMPTY))
 
+    def targets_view(self, node_id: int, relation: str):
+        """The same nodes as `targets`, as a read-only sequence that may be the base index's own
+        list (no copy): for membership tests and loops in the hot paths of actions."""
+        key = (node_id, relation)
+        found = self._out.get(key)
+        return found if found is not None else self.graph.out.get(key, EMPTY)
+
     def sources(self, node_id: int, relation: str) -> tuple:
         """Nodes `f` with an edge (f, relation, node_id)."""
         key = (node_id, relation)
@@ -78,7 +85,7 @@ class State:
         return tuple(kept)
 
     def has_edge(self, f: int, relation: str, t: int) -> bool:
-        return t in self.targets(f, relation)
+        return t in self.targets_view(f, relation)
 
     def states_of(self, node_id: int) -> tuple:
         found = self._states.get(node_id)
@@ -108,7 +115,7 @@ class State:
         seen = {node_id}
         current = node_id
         while True:
-            inside = self.targets(current, "INSIDE")
+            inside = self.targets_view(current, "INSIDE")
             if not inside:
                 return None
             rooms = [n for n in inside if nodes[n].is_room]
@@ -122,24 +129,25 @@ class State:
     def is_close(self, node_id: int) -> bool:
         """VirtualHome `_is_character_close_to`: CLOSE(char, x), or CLOSE(char, y) with CLOSE(y, x)
         or ON(x, y)."""
-        close = self.targets(self.char, "CLOSE")
+        close = self.targets_view(self.char, "CLOSE")
         if node_id in close:
             return True
-        on = self.targets(node_id, "ON")
+        on = self.targets_view(node_id, "ON")
+        targets_view = self.targets_view
         for other in close:
-            if node_id in self.targets(other, "CLOSE") or other in on:
+            if node_id in targets_view(other, "CLOSE") or other in on:
                 return True
         return False
 
     def is_facing(self, node_id: int) -> bool:
         """VirtualHome `_is_character_face_to`: FACING(char, x), or FACING(char, y) and FACING(y, x)."""
-        facing = self.targets(self.char, "FACING")
-        return node_id in facing or any(node_id in self.targets(y, "FACING") for y in facing)
+        facing = self.targets_view(self.char, "FACING")
+        return node_id in facing or any(node_id in self.targets_view(y, "FACING") for y in facing)
 
     def inside_closed(self, node_id: int) -> bool:
         """VirtualHome `_is_inside`: directly INSIDE a CLOSED node that is not a room."""
         nodes = self.graph.nodes
-        return any(not nodes[c].is_room and self.has_state(c, "CLOSED") for c in self.targets(node_id, "INSIDE"))
+        return any(not nodes[c].is_room and self.has_state(c, "CLOSED") for c in self.targets_view(node_id, "INSIDE"))
 
     # --- derivation ---------------------------------------------------------------------------
     def edit(self) -> "Edit":
@@ -197,21 +205,29 @@ class State:
 
 
 class Edit:
-    """A transaction that derives a new `State`; actions check preconditions first, then edit."""
+    """A transaction that derives a new `State`; actions check preconditions first, then edit.
 
-    __slots__ = ("base", "_out", "_in_add", "_in_del", "_states", "_grabbed")
+    Copy on write: the edit shares the base state's overlay dicts and copies the edge dicts or
+    the states or the grab memory only when it first writes them (a search tries many actions
+    that change little, on states whose overlays grow along a trajectory)."""
+
+    __slots__ = ("base", "_out", "_in_add", "_in_del", "_states", "_grabbed", "_owned")
+
+    _EDGES, _STATES, _GRABBED = 1, 2, 4
 
     def __init__(self, state: State):
         self.base = state
-        self._out = dict(state._out)
-        self._in_add = dict(state._in_add)
-        self._in_del = dict(state._in_del)
-        self._states = dict(state._states)
-        self._grabbed = dict(state._grabbed)
+        self._out = state._out
+        self._in_add = state._in_add
+        self._in_del = state._in_del
+        self._states = state._states
+        self._grabbed = state._grabbed
+        self._owned = 0
 
-    def _current(self, key) -> tuple:
-        found = self._out.get(key)
-        return found if found is not None else tuple(self.base.graph.base_targets(*key))
+    def _own_edges(self) -> None:
+        if not self._owned & Edit._EDGES:
+            self._out, self._in_add, self._in_del = dict(self._out), dict(self._in_add), dict(self._in_del)
+            self._owned |= Edit._EDGES
 
     def add(self, f: int, relation: str, t: int, both: bool = False) -> None:
         """Add edge (f, relation, t) (and the reverse when `both`); adding an existing edge is a no-op."""
@@ -221,16 +237,20 @@ class Edit:
 
     def _add(self, f, r, t) -> None:
         key = (f, r)
-        current = self._current(key)
+        current = self._out.get(key)
+        if current is None:
+            current = self.base.graph.out.get(key, EMPTY)  # the base list itself: read, not copied
         if t in current:
             return
-        self._out[key] = current + (t,)
+        self._own_edges()
+        self._out[key] = (*current, t)
         rkey = (t, r)
         removed = self._in_del.get(rkey)
         if removed and f in removed:
             self._in_del[rkey] = removed - {f}
         else:
-            self._in_add[rkey] = self._in_add.get(rkey, frozenset()) | {f}
+            added = self._in_add.get(rkey)
+            self._in_add[rkey] = added | {f} if added else frozenset((f,))
 
     def delete(self, f: int, relation: str, t: int, both: bool = False) -> None:
         self._delete(f, relation, t)
@@ -239,27 +259,37 @@ class Edit:
 
     def _delete(self, f, r, t) -> None:
         key = (f, r)
-        current = self._current(key)
-        if t not in current:
+        current = self._out.get(key)
+        if current is None:
+            current = self.base.graph.out.get(key, EMPTY)
+        try:
+            i = current.index(t)
+        except ValueError:
             return
-        self._out[key] = tuple(x for x in current if x != t)
+        self._own_edges()
+        kept = current[:i] + current[i + 1:]  # C-level slices; a repeated edge goes too
+        self._out[key] = tuple(kept) if t not in kept else tuple(x for x in kept if x != t)
         self._note_deleted(f, r, t)
 
     def _note_deleted(self, f, r, t) -> None:
-        """The reverse bookkeeping of deleting edge (f, r, t)."""
+        """The reverse bookkeeping of deleting edge (f, r, t) (the edge dicts are owned)."""
         rkey = (t, r)
         added = self._in_add.get(rkey)
         if added and f in added:
             self._in_add[rkey] = added - {f}
         else:
-            self._in_del[rkey] = self._in_del.get(rkey, frozenset()) | {f}
+            removed = self._in_del.get(rkey)
+            self._in_del[rkey] = removed | {f} if removed else frozenset((f,))
 
     def delete_all(self, node_id: int, relations, reverse: bool) -> None:
         """Delete every edge from `node_id` with these relations (and into it when `reverse`)."""
+        self._own_edges()  # before the view: it reads the dicts as they are being edited
         view = self.view()
         for r in relations:
             key = (node_id, r)
-            current = self._current(key)
+            current = self._out.get(key)
+            if current is None:
+                current = self.base.graph.out.get(key, EMPTY)
             if current:
                 self._out[key] = EMPTY  # all at once, not one tuple per deleted edge
                 for t in current:
@@ -271,13 +301,24 @@ class Edit:
     def set_states(self, node_id: int, remove=(), add=()) -> None:
         states = [s for s in self.view().states_of(node_id) if s not in remove]
         states.extend(s for s in add if s not in states)
+        if not self._owned & Edit._STATES:
+            self._states = dict(self._states)
+            self._owned |= Edit._STATES
         self._states[node_id] = tuple(states)
 
+    def _own_grabbed(self) -> None:
+        if not self._owned & Edit._GRABBED:
+            self._grabbed = dict(self._grabbed)
+            self._owned |= Edit._GRABBED
+
     def remember_grab(self, obj: int, origin) -> None:
+        self._own_grabbed()
         self._grabbed[obj] = origin
 
     def forget_grab(self, obj: int) -> None:
-        self._grabbed.pop(obj, None)
+        if obj in self._grabbed:
+            self._own_grabbed()
+            del self._grabbed[obj]
 
     def view(self) -> State:
         """The state as edited so far (effects that read the partly changed state, as VirtualHome's do)."""
@@ -288,4 +329,3 @@ class Edit:
         """The new snapshot. An `Edit` commits once: it hands its overlay to the new state."""
         return State(self.base.graph, self.base.char, self._out, self._in_add, self._in_del,
                      self._states, self._grabbed)
-

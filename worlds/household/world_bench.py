@@ -10,10 +10,11 @@ Both sides do the same work on the same virtualhome-eval programs (`interop.load
   leaves the state it started from usable, which is what a search does;
 - composite: load + execute in one timed span (the figure of the older single-number benchmark).
 
-Timing is process CPU time (`time.process_time`), per program, both sides interleaved program by
-program (the side that goes first alternates), repeated N times; a side's figure is its best
-total. The cyclic garbage collector is paused (after a full collection) for the whole phase, for
-both sides. Results are dropped after each timer stops, so neither side pays for freeing.
+Timing is process CPU time (`time.process_time`) around each program's work, summed. The sides
+take turns block by block (`BLOCK` programs, the side that goes first alternating), every phase
+is repeated N times and a side's figure is its best total. The cyclic garbage collector is paused
+(after a full collection) for the whole phase, for both sides. Results are dropped after each
+timer stops, so neither side pays for freeing.
 
 Like `interop`, this module touches virtualhome-eval only inside functions.
 """
@@ -34,6 +35,7 @@ from .vocabulary import ACTION_ARITY
 
 SEARCH_SEED = "bench-world-search"
 TRIES_PER_STATE = 3
+BLOCK = 32  # programs timed in a row per side (see `_blocks`)
 _ACTIONS = tuple(sorted(ACTION_ARITY))
 
 
@@ -136,6 +138,16 @@ def _our_lines(program) -> list | None:
         return None
 
 
+def _first_unparsed(program) -> int:
+    """Index of the first line we cannot parse (the program's verdict: it fails there)."""
+    for i, text in enumerate(program.lines):
+        try:
+            parse_line(text, i + 1)
+        except ScriptError:
+            return i
+    raise ValueError("every line parses")
+
+
 def _ours_verdict(steps) -> tuple:
     failed = [i for i, step in enumerate(steps) if not step.ok]
     return (not failed, failed[0] if failed else None)
@@ -182,57 +194,78 @@ def run(programs, repeat: int = 1, phases=("load", "execute", "search", "composi
     return result
 
 
-def _turns(index: int, repeat: int):
-    """(repeat number, True for our side) in timing order for one program: every repeat times both
-    sides, and the side that goes first alternates, so neither always runs on a cold cache."""
-    for r in range(repeat):
-        first = (index + r) % 2 == 0
-        yield r, first
-        yield r, not first
+def _blocks(count: int):
+    """The programs in blocks of `BLOCK`: each side runs a whole block in a row (as a search runs
+    many tries in a row), the sides take turns block by block, and the side that goes first
+    alternates between blocks and repeats. Interleaving program by program instead let each side
+    run on caches the other had just filled with its own data, which costs the lighter side most."""
+    for number, start in enumerate(range(0, count, BLOCK)):
+        yield number, range(start, min(count, start + BLOCK))
+
+
+def _order(block_number: int, r: int) -> tuple:
+    """True for our side: the order in which the sides time this block in this repeat."""
+    ours_first = (block_number + r) % 2 == 0
+    return (ours_first, not ours_first)
 
 
 def _load_phase(programs, theirs: _Theirs, repeat: int, times: PhaseTimes) -> None:
     for _ in range(repeat):
         times.start_repeat()
-    for index, program in enumerate(programs):
-        graph = program.graph
-        for r, ours_side in _turns(index, repeat):
-            start = _clock()
-            built = State.from_dict(graph) if ours_side else theirs.load(graph)
-            elapsed = _clock() - start
-            del built
-            (times.ours if ours_side else times.theirs)[r] += elapsed
+    for number, block in _blocks(len(programs)):
+        for r in range(repeat):
+            for ours_side in _order(number, r):
+                build = State.from_dict if ours_side else theirs.load
+                total = 0.0
+                for i in block:
+                    graph = programs[i].graph
+                    start = _clock()
+                    built = build(graph)
+                    total += _clock() - start
+                    del built
+                (times.ours if ours_side else times.theirs)[r] += total
 
 
 def _execute_phase(programs, our_lines, their_scripts, theirs: _Theirs, repeat: int, result: Result) -> None:
     times = result.execute
     for _ in range(repeat):
         times.start_repeat()
-    for index, program in enumerate(programs):
-        lines, script = our_lines[index], their_scripts[index]
-        for r, ours_side in _turns(index, repeat):
-            if ours_side:
-                state = State.from_dict(program.graph)
-                start = _clock()
-                steps, final = run_lines(state, lines) if lines is not None else ([], state)
-                times.ours[r] += _clock() - start
-                if r == 0:
-                    our_verdict, our_final = _ours_verdict(steps), final
-            else:
-                executor = theirs.executor(program.graph)
-                start = _clock()
-                ok, their_final = theirs.execute(executor, script)
-                times.theirs[r] += _clock() - start
-                if r == 0:
-                    their_ok, kept_final = ok, their_final
-        their_verdict = (True, None) if their_ok else (False, _their_first_failure(theirs, program, script))
-        result.verdicts_compared += 1
-        if their_verdict != our_verdict:
-            result.verdict_disagreements.append((program.name, f"execute: ours {our_verdict}, evolving_graph {their_verdict}"))
-        elif their_ok:
-            result.finals_compared += 1
-            if not _same_final(kept_final, our_final):
-                result.final_disagreements.append(program.name)
+    for number, block in _blocks(len(programs)):
+        ours_first_run, theirs_first_run = {}, {}
+        for r in range(repeat):
+            for ours_side in _order(number, r):
+                total = 0.0
+                for i in block:
+                    graph = programs[i].graph
+                    if ours_side:
+                        state = State.from_dict(graph)
+                        start = _clock()
+                        steps, final = run_lines(state, our_lines[i] or [])
+                        total += _clock() - start
+                        if r == 0:
+                            ours_first_run[i] = (_ours_verdict(steps) if our_lines[i] is not None
+                                                 else (False, _first_unparsed(programs[i])), final)
+                    else:
+                        executor = theirs.executor(graph)
+                        start = _clock()
+                        ran = theirs.execute(executor, their_scripts[i])
+                        total += _clock() - start
+                        if r == 0:
+                            theirs_first_run[i] = ran
+                (times.ours if ours_side else times.theirs)[r] += total
+        for i in block:
+            program = programs[i]
+            our_verdict, our_final = ours_first_run[i]
+            their_ok, their_final = theirs_first_run[i]
+            their_verdict = (True, None) if their_ok else (False, _their_first_failure(theirs, program, their_scripts[i]))
+            result.verdicts_compared += 1
+            if their_verdict != our_verdict:
+                result.verdict_disagreements.append(
+                    (program.name, f"execute: ours {our_verdict}, evolving_graph {their_verdict}"))
+            elif their_ok:
+                result.finals_compared += 1
+                if not _same_final(their_final, our_final):
+                    result.final_disagreements.append(program.name)
 
 
 def _trajectories(program, lines, theirs: _Theirs):
@@ -254,56 +287,73 @@ def _trajectories(program, lines, theirs: _Theirs):
     return ours, their_states, executor.info
 
 
+def _prepared_tries(program, lines, theirs: _Theirs):
+    """Both sides' tries of one program on freshly built trajectories: [(our state, line)],
+    [(their state, one-line script)], their executor info."""
+    our_states, their_states, info = _trajectories(program, lines, theirs)
+    rng = random.Random(f"{SEARCH_SEED}:{program.name}")
+    mentioned = tuple(sorted({i for line in lines for i in line.ids}))
+    ours_tries, their_tries = [], []
+    for position, state in enumerate(our_states):
+        for line in search_tries(state, lines[position], rng, mentioned):
+            ours_tries.append((state, line))
+            their_tries.append((their_states[position], theirs.script([str(line)])))
+    return ours_tries, their_tries, info
+
+
 def _search_phase(programs, our_lines, theirs: _Theirs, repeat: int, result: Result) -> None:
+    """Every repeat starts from freshly built trajectories (not timed), so our graph's lazily
+    filled caches are as cold in every repeat as in the first: best of N removes noise, not work."""
     times = result.search
     for _ in range(repeat):
         times.start_repeat()
-    for index, program in enumerate(programs):
-        lines = our_lines[index]
-        if not lines:
-            continue
-        our_states, their_states, info = _trajectories(program, lines, theirs)
-        rng = random.Random(f"{SEARCH_SEED}:{program.name}")
-        mentioned = tuple(sorted({i for line in lines for i in line.ids}))
-        ours_tries, their_tries = [], []
-        for position, state in enumerate(our_states):
-            for line in search_tries(state, lines[position], rng, mentioned):
-                ours_tries.append((state, line))
-                their_tries.append((their_states[position], theirs.script([str(line)])))
-        result.tries += len(ours_tries)
-        for r, ours_side in _turns(index, repeat):
-            # Successors are kept until the timer stops (a search keeps them too).
-            if ours_side:
-                start = _clock()
-                successors = [_our_try(s, line) for s, line in ours_tries]
-                times.ours[r] += _clock() - start
-                if r == 0:
-                    our_verdicts = [not isinstance(s, Failure) for s in successors]
-            else:
-                start = _clock()
-                successors = [theirs.step(s, script, info) for s, script in their_tries]
-                times.theirs[r] += _clock() - start
-                if r == 0:
-                    their_verdicts = [s is not None for s in successors]
-            del successors
-        for (_, line), ours_ok, theirs_ok in zip(ours_tries, our_verdicts, their_verdicts):
-            if ours_ok != theirs_ok:
-                result.verdict_disagreements.append(
-                    (program.name, f"search: {line}: ours {ours_ok}, evolving_graph {theirs_ok}"))
+    for number, block in _blocks(len(programs)):
+        verdicts = {}
+        for r in range(repeat):
+            prepared = {i: _prepared_tries(programs[i], our_lines[i], theirs) for i in block if our_lines[i]}
+            for ours_side in _order(number, r):
+                total = 0.0
+                for i, (ours_tries, their_tries, info) in prepared.items():
+                    # Successors are kept until the timer stops (a search keeps them too).
+                    if ours_side:
+                        start = _clock()
+                        successors = [_our_try(s, line) for s, line in ours_tries]
+                        total += _clock() - start
+                        ok = [not isinstance(s, Failure) for s in successors]
+                    else:
+                        start = _clock()
+                        successors = [theirs.step(s, script, info) for s, script in their_tries]
+                        total += _clock() - start
+                        ok = [s is not None for s in successors]
+                    del successors
+                    if r == 0:
+                        verdicts.setdefault(i, {})[ours_side] = (ok, ours_tries)
+                (times.ours if ours_side else times.theirs)[r] += total
+            del prepared
+        for i, sides in verdicts.items():
+            our_ok, ours_tries = sides[True]
+            their_ok, _ = sides[False]
+            result.tries += len(our_ok)
+            for (_, line), ours_verdict, theirs_verdict in zip(ours_tries, our_ok, their_ok):
+                if ours_verdict != theirs_verdict:
+                    result.verdict_disagreements.append(
+                        (programs[i].name, f"search: {line}: ours {ours_verdict}, evolving_graph {theirs_verdict}"))
 
 
 def _composite_phase(programs, our_lines, their_scripts, theirs: _Theirs, repeat: int, times: PhaseTimes) -> None:
     for _ in range(repeat):
         times.start_repeat()
-    for index, program in enumerate(programs):
-        lines, script = our_lines[index], their_scripts[index]
-        for r, ours_side in _turns(index, repeat):
-            start = _clock()
-            if ours_side:
-                state = State.from_dict(program.graph)
-                done = run_lines(state, lines) if lines is not None else None
-                times.ours[r] += _clock() - start
-            else:
-                done = theirs.execute(theirs.executor(program.graph), script)
-                times.theirs[r] += _clock() - start
-            del done
+    for number, block in _blocks(len(programs)):
+        for r in range(repeat):
+            for ours_side in _order(number, r):
+                total = 0.0
+                for i in block:
+                    graph = programs[i].graph
+                    start = _clock()
+                    if ours_side:
+                        done = run_lines(State.from_dict(graph), our_lines[i] or [])
+                    else:
+                        done = theirs.execute(theirs.executor(graph), their_scripts[i])
+                    total += _clock() - start
+                    del done
+                (times.ours if ours_side else times.theirs)[r] += total
