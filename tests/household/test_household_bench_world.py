@@ -75,9 +75,11 @@ def test_search_tries_are_the_own_line_then_two_seeded_draws():
     state = State.from_dict(program.graph)
     own = parse_line(program.lines[0])
     mentioned = (own.ids[0],)
-    first = world_bench.search_tries(state, own, random.Random("x"), mentioned)
-    again = world_bench.search_tries(state, own, random.Random("x"), mentioned)
+    class_of = {node["id"]: node["class_name"] for node in program.graph["nodes"]}
+    first = world_bench.search_tries(state, own, random.Random("x"), mentioned, class_of)
+    again = world_bench.search_tries(state, own, random.Random("x"), mentioned, class_of)
     assert first == again and len(first) == world_bench.TRIES_PER_STATE and first[0] == own
     pool = set(mentioned) | set(state.targets(state.char, "CLOSE"))
     for line in first[1:]:
         assert len(line.ids) == ACTION_ARITY[line.action] and set(line.ids) <= pool
+        assert all(name == class_of[i] for name, i in line.args)

@@ -162,16 +162,19 @@ def _same_final(their_final, our_final: State) -> bool:
     return interop._same_graph(their_final.to_dict(), our_final)
 
 
-def search_tries(state: State, own: ScriptLine, rng: random.Random, mentioned: tuple) -> list[ScriptLine]:
+def search_tries(state: State, own: ScriptLine, rng: random.Random, mentioned: tuple,
+                 class_of: dict) -> list[ScriptLine]:
     """The three tries from one gold-trajectory state: the program's own next line, then two
     lines drawn by `rng`: an action uniformly from the 42, each argument uniformly from the nodes
-    the program mentions and the nodes the character is close to (what a planner would propose)."""
+    the program mentions and the nodes the character is close to (what a planner would propose).
+    Class names come from `class_of` (id -> class_name, read from the document) so that drawing
+    the tries warms none of our graph's lazily made node objects."""
     pool = sorted(set(mentioned) | set(state.targets(state.char, "CLOSE")))
     tries = [own]
     for _ in range(TRIES_PER_STATE - 1):
         action = rng.choice(_ACTIONS)
         ids = [rng.choice(pool) for _ in range(ACTION_ARITY[action])]
-        tries.append(ScriptLine(action, tuple((state.node(i).class_name, i) for i in ids)))
+        tries.append(ScriptLine(action, tuple((class_of[i], i) for i in ids)))
     return tries
 
 
@@ -293,9 +296,10 @@ def _prepared_tries(program, lines, theirs: _Theirs):
     our_states, their_states, info = _trajectories(program, lines, theirs)
     rng = random.Random(f"{SEARCH_SEED}:{program.name}")
     mentioned = tuple(sorted({i for line in lines for i in line.ids}))
+    class_of = {node["id"]: node["class_name"] for node in program.graph["nodes"]}
     ours_tries, their_tries = [], []
     for position, state in enumerate(our_states):
-        for line in search_tries(state, lines[position], rng, mentioned):
+        for line in search_tries(state, lines[position], rng, mentioned, class_of):
             ours_tries.append((state, line))
             their_tries.append((their_states[position], theirs.script([str(line)])))
     return ours_tries, their_tries, info
