@@ -442,3 +442,27 @@ def test_wire_values_round_trip_with_their_types():
     back = decode(json.loads(json.dumps(encode(value, 100), allow_nan=False)))
     assert back[0] == (1, 2.5) and back[1] == {3: "x", "k": [None, True]} and list(back[2]) == ["b", "a"]
     assert back[3] == float("inf") and back[4] == 2**200
+
+
+def test_the_plan_process_output_capture_keeps_at_most_output_bytes():
+    """No plan can write to its process's streams through the interpreter, so the cap is tried on the capture
+    itself: a pipe holding far more than the budget gives exactly the budget's bytes, and reading goes on."""
+    from types import SimpleNamespace
+
+    from reference.sandbox_process import _Watch
+
+    read_end, write_end = os.pipe()
+    try:
+        os.write(write_end, b"w" * 10_000)
+        watch = SimpleNamespace(out_r=read_end, output=b"", budgets=Budgets(output_bytes=100))
+        assert _Watch._drain_output(watch) is True
+        assert watch.output == b"w" * 100
+        os.write(write_end, b"more")
+        assert _Watch._drain_output(watch) is True and len(watch.output) == 100  # kept at the cap, still drained
+        os.close(write_end)
+        write_end = None
+        assert _Watch._drain_output(watch) is False  # the writer is gone: the capture stops
+    finally:
+        os.close(read_end)
+        if write_end is not None:
+            os.close(write_end)
