@@ -20,7 +20,6 @@ prompts (llm_stub/household.py), at the same rates:
 from __future__ import annotations
 
 import copy
-import random
 import re
 
 from llm_stub import household as base

@@ -70,7 +70,8 @@ class OpenAICompatLLM:
     def __init__(self, base_url: str, model: str, api_key_env: str = "OPENAI_API_KEY",
                  timeout: float = DEFAULT_TIMEOUT, retries: int = DEFAULT_RETRIES, backoff: float = DEFAULT_BACKOFF,
                  sleep: Callable[[float], None] = time.sleep,
-                 limits: dict[str, tuple[int, tuple[str, ...]]] | None = None) -> None:
+                 limits: dict[str, tuple[int, tuple[str, ...]]] | None = None,
+                 send_images: bool = True) -> None:
         if not base_url.startswith(("http://", "https://")):
             raise LLMError(f"openai: the base URL must start with http:// or https://, got {base_url!r}")
         if not timeout > 0:
@@ -78,6 +79,7 @@ class OpenAICompatLLM:
         self.url = base_url.rstrip("/") + "/chat/completions"
         self.model, self.timeout, self.retries, self.backoff, self.sleep = model, timeout, retries, backoff, sleep
         self.limits = {**LIMITS, **(limits or {})}
+        self.send_images = send_images  # False for a text-only model: a request's images are left out of the HTTP body
         self._api_key = os.environ.get(api_key_env, "")
         self._lock = threading.Lock()
         self._one_per_call = False  # set once the server has refused n > 1
@@ -110,7 +112,7 @@ class OpenAICompatLLM:
 
     def _choices(self, request: LLMRequest, n: int, seed: int) -> list[str]:
         max_tokens, stop = self.limits.get(request.purpose, DEFAULT_LIMIT)
-        body = {"model": self.model, "messages": [_message(m) for m in request.messages], "n": n,
+        body = {"model": self.model, "messages": [_message(m, self.send_images) for m in request.messages], "n": n,
                 "temperature": request.temperature, "seed": seed, "max_tokens": max_tokens}
         if stop:
             body["stop"] = list(stop)
@@ -155,7 +157,8 @@ class OpenAICompatLLM:
                 status, raw = exc.code, exc.read()
                 retryable = status == 429 or status >= 500
                 if not retryable or attempt >= self.retries:
-                    raise HTTPStatusError(status, f"openai: HTTP {status} from {self.url}: {_error_text(raw)}") \
+                    raise HTTPStatusError(status, f"openai: HTTP {status} from {self.url}: {_error_text(raw)}"
+                                          + _text_only_hint(raw)) \
                         from None
                 if status == 429:
                     wait = _retry_after(exc.headers.get("Retry-After"), wait)
@@ -221,13 +224,19 @@ def _count(value) -> int:
     return value if isinstance(value, int) and not isinstance(value, bool) and value >= 0 else 0
 
 
-def _message(message: Message) -> dict:
-    images = message.images
+def _message(message: Message, send_images: bool = True) -> dict:
+    images = message.images if send_images else ()
     if not images:
         return {"role": message.role, "content": message.content}
     parts = [{"type": "text", "text": message.content}]
     parts += [{"type": "image_url", "image_url": {"url": url}} for url in images]
     return {"role": message.role, "content": parts}
+
+
+def _text_only_hint(raw: bytes) -> str:
+    """llama.cpp's answer to images sent to a model without a vision projector: say how to run it text-only."""
+    return (" (the model reads text only: run with --llm-text-only)"
+            if b"image input is not supported" in raw else "")
 
 
 def _retry_after(header: str | None, default: float) -> float:

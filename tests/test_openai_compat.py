@@ -206,6 +206,23 @@ def test_images_are_sent_as_image_url_parts(server):
         {"type": "text", "text": "What changed?"}, {"type": "image_url", "image_url": {"url": url}}]
 
 
+def test_a_text_only_client_leaves_the_images_out_and_a_refusal_says_how_to_run_text_only(server):
+    url = png_data_url(b"\x89PNG fake")
+    req = LLMRequest((Message("user", "What changed?", (url,)),), "report")
+    client(server.url, send_images=False).complete(req)
+    assert server.requests[0]["messages"][0]["content"] == "What changed?"  # text alone, as to any text model
+    server.replies.append((500, {}, {"error": {"message": "image input is not supported - hint: provide the mmproj"}}))
+    with pytest.raises(LLMError, match="report request: HTTP 500 .* run with --llm-text-only"):
+        client(server.url, retries=0).complete(req)
+
+
+def test_llm_text_only_is_refused_without_an_openai_backend():
+    from reference.harness.llms import make_llm
+
+    with pytest.raises(LLMError, match="--llm-text-only applies only to --llm openai"):
+        make_llm("scripted", None, None, lambda: None, text_only=True)
+
+
 def test_a_bad_base_url_is_refused():
     with pytest.raises(LLMError, match="must start with http"):
         OpenAICompatLLM("localhost:8000", "m")

@@ -37,7 +37,7 @@ def server():
 
 def record_then_replay(server, argv, path):
     status, out, err = _run([*argv, "--llm", f"openai:{server.base_url}", "--model", server.name,
-                             "--llm-timeout", "600", "--record", str(path)])
+                             "--llm-timeout", "600", "--llm-text-only", "--record", str(path)])
     assert status == 0, err
     records = load_records(path)
     replay_status, replayed, replay_err = _run([*argv, "--llm", f"replay:{path}"])

@@ -64,7 +64,8 @@ def _backend(args):
     if args.llm == "scripted":
         return None
     try:
-        return make_llm(args.llm, args.model, None, None, args.api_key_env, args.llm_timeout).inner
+        return make_llm(args.llm, args.model, None, None, args.api_key_env, args.llm_timeout,
+                        text_only=args.llm_text_only).inner
     except LLMError as exc:
         raise CommandError(str(exc)) from None
 

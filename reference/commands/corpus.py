@@ -77,7 +77,8 @@ def _collect(args) -> int:
         done = {request.key() for request, _ in _load([args.out])}
         requests = [r for r in requests if r.key() not in done]
     try:
-        llm = make_llm(args.llm, args.model, args.record, None, args.api_key_env, args.llm_timeout)
+        llm = make_llm(args.llm, args.model, args.record, None, args.api_key_env, args.llm_timeout,
+                       text_only=args.llm_text_only)
     except LLMError as exc:
         raise CommandError(str(exc)) from None
 

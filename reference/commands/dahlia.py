@@ -80,7 +80,8 @@ def _dahlia(args) -> int:
         raise CommandError(f"--max-episodes must be at least 1, got {args.max_episodes}")
     if args.render:
         files.check_output_dir(args.render, "--render folder")
-    llm = make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout)
+    llm = make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout,
+                   text_only=args.llm_text_only)
     config = dahlia.Config(max_episodes=args.max_episodes, seed=args.seed)
     tabletop_env(args.task, args.seed)  # bad task / seed: one-line error before anything runs
     with contextlib.ExitStack() as stack:
@@ -179,8 +180,10 @@ def _bench(args) -> int:
     variants = _split(args.variants, BENCH_ORDER, "variant")
     if args.svg:
         files.check_output_path(args.svg, "--svg file")
-    make_llm(args.llm, args.model, None, args.api_key_env, args.llm_timeout)  # a bad --llm is one line before anything runs
-    factory = lambda: make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout)  # noqa: E731
+    make_llm(args.llm, args.model, None, args.api_key_env, args.llm_timeout,
+             text_only=args.llm_text_only)  # a bad --llm is one line before anything runs
+    factory = lambda: make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout,
+                               text_only=args.llm_text_only)  # noqa: E731
     rates = bench_rates(tasks, variants, args.seeds, lambda line: print(line, file=sys.stderr), factory)
     if args.svg:
         from reference.harness.charts import grouped_bar_chart

@@ -102,27 +102,6 @@ def _without_timings(value):
     return value
 
 
-def _record_real(args, manifest: dict) -> None:
-    from llm_stub.local_server import LocalServer, LocalServerError
-
-    try:
-        with LocalServer() as server:
-            for name, argv in REAL_RECORDINGS.items():
-                if args.only and name != args.only:
-                    continue
-                path = RECORDED / f"{name}.jsonl"
-                path.unlink(missing_ok=True)
-                status, out, err = _run([*argv, "--llm", f"openai:{server.base_url}", "--model", server.name,
-                                         "--llm-timeout", "900", "--record", str(path)])
-                if status != 0:
-                    raise CommandError(f"{name}: the command failed: {err.strip()}")
-                manifest[name] = {"file": path.name, "stub": None, "model": server.name, "command": argv,
-                                  "output_sha256": _digest(out)}
-                print(f"{name}: {len(path.read_text(encoding='utf-8').splitlines())} calls", flush=True)
-    except LocalServerError as exc:
-        raise CommandError(str(exc)) from None
-
-
 def _record(args) -> int:
     jobs = REAL_RECORDINGS if args.real else RECORDINGS
     if args.only and args.only not in jobs:
@@ -136,7 +115,8 @@ def _record(args) -> int:
     from llm_stub.local_server import LocalServer, LocalServerError
     try:
         with LocalServer() as server:
-            real = ["--llm", f"openai:{server.base_url}", "--model", server.name, "--llm-timeout", "900"]
+            real = ["--llm", f"openai:{server.base_url}", "--model", server.name, "--llm-timeout", "900",
+                    "--llm-text-only"]
             _record_staged([(name, {"stub": None, "model": server.name}, argv, real)
                             for name, argv in REAL_RECORDINGS.items() if not args.only or name == args.only], manifest)
     except LocalServerError as exc:

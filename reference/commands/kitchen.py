@@ -85,7 +85,8 @@ def _run(args) -> int:
     kitchen_env(args.task, args.seed)  # bad task / seed: one-line error before anything runs
     if args.render:
         files.check_output_dir(args.render, "--render folder")
-    llm = make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout)
+    llm = make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout,
+                   text_only=args.llm_text_only)
     with contextlib.ExitStack() as stack:
         render = stack.enter_context(files.StagedDir(args.render)) if args.render else None
         result, success, env = run_episode(args.task, args.seed, args.variant, llm,

@@ -88,11 +88,13 @@ def _table5(args) -> int:
     if args.svg:
         files.check_output_path(args.svg, "--svg file")
     from reference.harness.tabletop import make_llm
-    make_llm(args.llm, args.model, None, args.api_key_env, args.llm_timeout)  # a bad --llm: one line before anything runs
+    make_llm(args.llm, args.model, None, args.api_key_env, args.llm_timeout,
+             text_only=args.llm_text_only)  # a bad --llm: one line before anything runs
     from reference.harness.llms import CheckedFactory
     # every episode's LLM is checked before the next starts and before a progress line: a dead server or a
     # replay miss ends the command with one line instead of being scored as failed episodes
-    factory = CheckedFactory(lambda: make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout))
+    factory = CheckedFactory(lambda: make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout,
+                                              text_only=args.llm_text_only))
 
     def progress(line: str) -> None:
         factory.check()

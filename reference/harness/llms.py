@@ -37,6 +37,10 @@ def add_llm_arguments(parser) -> None:
                              "must be set); the key is sent only as the Authorization header, never printed")
     parser.add_argument("--llm-timeout", type=float, default=120.0, metavar="SECONDS",
                         help="seconds to wait for one answer from --llm openai:... (default 120)")
+    parser.add_argument("--llm-text-only", action="store_true",
+                        help="for --llm openai:... with a model that reads text only: leave a request's images "
+                             "(DAHLIA's reporter camera images) out of what is sent; the request and its recording "
+                             "still hold them (default: images are sent)")
     parser.add_argument("--record", type=Path, metavar="FILE",
                         help="append every LLM call to FILE (JSON Lines, replayable with --llm replay:FILE); the "
                              "calls land in FILE only when the command succeeds (default: no recording)")
@@ -45,7 +49,7 @@ def add_llm_arguments(parser) -> None:
 def build_llm(args, scripted_factory) -> CheckedLLM:
     """The LLM of ``args`` (see `add_llm_arguments`), wrapped for recording and metering; LLMError on a bad spec."""
     return make_llm(args.llm, args.model, args.record, scripted_factory, args.api_key_env,
-                    getattr(args, "llm_timeout", 120.0))
+                    getattr(args, "llm_timeout", 120.0), text_only=getattr(args, "llm_text_only", False))
 
 
 def openai_base_url(url: str) -> str:
@@ -58,13 +62,15 @@ def openai_base_url(url: str) -> str:
 
 
 def make_llm(spec: str, model: str | None, record, scripted_factory,
-             api_key_env: str | None = None, timeout: float = 120.0) -> CheckedLLM:
+             api_key_env: str | None = None, timeout: float = 120.0, *, text_only: bool = False) -> CheckedLLM:
     """``scripted`` | ``replay:FILE`` | ``openai:BASE_URL`` (needs ``model``), optionally recorded to ``record``."""
     openai = spec.startswith("openai:")
     if model and not openai:
         raise LLMError(f"--model {model!r} applies only to --llm openai:...; --llm {spec} has no model to choose")
     if api_key_env is not None and not openai:
         raise LLMError(f"--api-key-env applies only to --llm openai:...; --llm {spec} needs no key")
+    if text_only and not openai:
+        raise LLMError(f"--llm-text-only applies only to --llm openai:...; --llm {spec} sends nothing")
     if record and spec.startswith("replay:") and Path(spec[len("replay:"):]).resolve() == Path(record).resolve():
         raise LLMError(f"--record {record} is the recording --llm replays; record into another file")
     if spec == "scripted":
@@ -79,7 +85,8 @@ def make_llm(spec: str, model: str | None, record, scripted_factory,
         if api_key_env is not None and api_key_env not in os.environ:
             raise LLMError(f"--api-key-env {api_key_env}: that environment variable is not set")
         llm = OpenAICompatLLM(openai_base_url(spec[len("openai:"):]), model, api_key_env=api_key_env or DEFAULT_KEY_ENV,
-                              sleep=_patient_sleep, timeout=timeout)
+                              sleep=_patient_sleep, timeout=timeout,
+                              send_images=not text_only)
     else:
         raise LLMError(f"unknown --llm {spec!r}: expected scripted, replay:FILE or openai:BASE_URL")
     if record:

@@ -81,13 +81,13 @@ def tabletop_env(task: str, seed: int):
 
 
 def make_llm(spec: str, model: str | None = None, record: str | None = None,
-             api_key_env: str | None = None, timeout: float = 120.0) -> MeteredLLM:
+             api_key_env: str | None = None, timeout: float = 120.0, *, text_only: bool = False) -> MeteredLLM:
     """--llm scripted | replay:FILE | openai:URL (with --model NAME); --record FILE wraps any of them."""
     from llm_stub.tabletop import ScriptedTabletopLLM
     from reference.harness import llms
 
     try:
-        return llms.make_llm(spec, model, record, ScriptedTabletopLLM, api_key_env, timeout)
+        return llms.make_llm(spec, model, record, ScriptedTabletopLLM, api_key_env, timeout, text_only=text_only)
     except LLMError as exc:
         raise CommandError(str(exc)) from None
 
