@@ -5,12 +5,14 @@ the dahlia.episode runs."""
 import hashlib
 import inspect
 import json
+import random
 import re
 from pathlib import Path
 
 import pytest
 
 from reference import dahlia, dahlia_prompts, prompts
+from reference.suites import dahlia as dahlia_suites
 
 DOC = (Path(__file__).resolve().parent.parent / "docs" / "porting.md").read_text(encoding="utf-8")
 BLOCKS = dict(re.findall(r"<!-- prompt: (\S+) -->\n```text\n(.*?)\n```", DOC, flags=re.S))
@@ -207,26 +209,39 @@ def golden(suite: str) -> list[dict]:
     return [json.loads(p.read_text(encoding="utf-8")) for p in sorted((GOLDEN / suite).glob("*.json"))]
 
 
-@pytest.mark.parametrize("case", golden("dahlia.prompt"), ids=lambda c: c["case"])
-def test_every_dahlia_prompt_vector_is_rebuilt_from_the_doc_alone(case):
-    data, text = case["input"], case["expected"]["text"]
+def doc_prompt(data: dict) -> str:
+    """A dahlia.prompt input's prompt, built from the doc's templates and rules alone."""
     kind = data["kind"]
     if kind == "planner":
-        built = doc_planner(doc_api_doc(data["api_docs"]), data["examples"], data["objects"], data["instruction"],
-                            data.get("feedback", []), data.get("previous_code", ""), data.get("cot", True))
-    elif kind == "cap":
-        built = doc_cap(doc_api_doc(data["api_docs"]), data["examples"], data["objects"], data["instruction"])
-    elif kind == "reporter":
-        built = doc_reporter(doc_api_doc(data["api_docs"]), data["examples"], data["instruction"], data["code"],
-                             data["execution"], doc_observation(data["before"]), doc_observation(data["after"]),
-                             data.get("cot", True))
-    elif kind == "parse_function":
-        built = doc_parse_function(data["name"], data["usage"], doc_api_doc(data["api_docs"]))
-    elif kind == "parse_position":
-        built = doc_lmp(kind, dsc=data["dsc"], frame_doc=data["frame_doc"])
-    else:
-        built = doc_lmp(kind, dsc=data["dsc"], ctxt=data["ctxt"])
-    assert built == text
+        return doc_planner(doc_api_doc(data["api_docs"]), data["examples"], data["objects"], data["instruction"],
+                           data.get("feedback", []), data.get("previous_code", ""), data.get("cot", True))
+    if kind == "cap":
+        return doc_cap(doc_api_doc(data["api_docs"]), data["examples"], data["objects"], data["instruction"])
+    if kind == "reporter":
+        return doc_reporter(doc_api_doc(data["api_docs"]), data["examples"], data["instruction"], data["code"],
+                            data["execution"], doc_observation(data["before"]), doc_observation(data["after"]),
+                            data.get("cot", True))
+    if kind == "parse_function":
+        return doc_parse_function(data["name"], data["usage"], doc_api_doc(data["api_docs"]))
+    if kind == "parse_position":
+        return doc_lmp(kind, dsc=data["dsc"], frame_doc=data["frame_doc"])
+    return doc_lmp(kind, dsc=data["dsc"], ctxt=data["ctxt"])
+
+
+@pytest.mark.parametrize("case", golden("dahlia.prompt"), ids=lambda c: c["case"])
+def test_every_dahlia_prompt_vector_is_rebuilt_from_the_doc_alone(case):
+    assert doc_prompt(case["input"]) == case["expected"]["text"]
+
+
+def test_random_dahlia_prompt_inputs_are_rebuilt_from_the_doc_alone():
+    """`lhref golden gen dahlia.prompt` inputs: free texts of random words, with line ends and non-ASCII."""
+    rng = random.Random(16)
+    inputs = [dahlia_suites.generate_prompt(rng) for _ in range(200)]
+    assert {d["kind"] for d in inputs} == {"planner", "cap", "reporter", "parse_obj_name", "parse_position",
+                                           "parse_function", "parse_completion"}
+    assert any(d.get("instruction", d.get("dsc", "")).endswith("\n") for d in inputs)
+    for data in inputs:
+        assert doc_prompt(data) == dahlia_suites.run_prompt(data)["text"], data["kind"]
 
 
 PREPOSITIONS = {"stacked": "on", "put": "into", "moved": "to", "placed": "at", "uncovered": "from"}
