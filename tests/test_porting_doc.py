@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 from reference import dahlia, dahlia_prompts, prompts
+from reference.dahlia_report import Report, Residual, render_feedback
 from reference.suites import dahlia as dahlia_suites
 
 DOC = (Path(__file__).resolve().parent.parent / "docs" / "porting.md").read_text(encoding="utf-8")
@@ -247,10 +248,15 @@ def test_random_dahlia_prompt_inputs_are_rebuilt_from_the_doc_alone():
 PREPOSITIONS = {"stacked": "on", "put": "into", "moved": "to", "placed": "at", "uncovered": "from"}
 
 
-def doc_feedback(n: int, episode: dict) -> list[str]:
-    """The doc's feedback lines of an episode without an execution error."""
-    report = episode["report"]
-    lines = [f"episode {n}: {report['note']}"] if report.get("note") else []
+def doc_feedback(n: int, episode: dict, error: dict | None = None) -> list[str]:
+    """The doc's feedback lines of an episode (``error``: its execution error with message, if any)."""
+    report, lines = episode["report"], []
+    if error is not None:
+        where = f" at line {error['line']}" if error["line"] else ""
+        lines.append(f"episode {n}: the plan stopped ({episode['status']}) with {error['type']}{where}: "
+                     f"{error['message']}")
+    if report.get("note"):
+        lines.append(f"episode {n}: {report['note']}")
     for r in report["residuals"]:
         x, y, z = (f"{v:.3f}" for v in r["location"])
         article = "an" if r["object"][:1] in "aeiouAEIOU" else "a"
@@ -259,6 +265,19 @@ def doc_feedback(n: int, episode: dict) -> list[str]:
     if not lines and not report["success"]:
         lines.append(f"episode {n}: the task is not complete yet.")
     return lines
+
+
+@pytest.mark.parametrize("line", [3, None])
+def test_the_doc_s_feedback_lines_are_the_code_s(line):
+    error = {"type": "NameError", "line": line, "message": "name 'stack' is not defined"}
+    residuals = (Residual("orange block", (0.5, -0.0004, 0.02), "put", "blue bowl"),
+                 Residual("Urn", (1.0, 2.0, 3.0), "wobbled", "(0.500, 0.250, 0.000)"),
+                 Residual("red block", (0.0, 0.0, 0.0), "uncovered", "gray cloth"))
+    for report in (Report(False, residuals), Report(False, (), note="the reporter's answer could not be used: x"),
+                   Report(False, ()), Report(True, ())):
+        for err in (error, None):
+            episode = {"status": "error" if err else "ok", "report": report.as_dict()}
+            assert render_feedback(2, episode["status"], err, report) == doc_feedback(2, episode, err)
 
 
 def digest(system: str, user: str) -> str:
