@@ -1,8 +1,10 @@
-"""Golden suites baselines.cot, baselines.progprompt, baselines.llm_mcts_oracle: whole baseline episodes (TTA* Sec. IV-B).
+"""Golden suites baselines.cot, baselines.progprompt, baselines.llm_mcts, baselines.llm_mcts_oracle: whole
+baseline episodes (TTA* Sec. IV-B).
 
 Each input carries the goal, the seed, the method's configuration, the per-task budget, and the
 LLM and world transcripts (`reference.harness.transcripts`) recorded from the household world
-with the scripted LLM, so a port replays an episode without our stub or world. Fields:
+with the scripted LLM, so a port replays an episode without our stub or world; LLM-MCTS's input
+also carries its belief-world transcript (`reference.harness.belief_transcripts`). Fields:
 fixtures/golden/README.md ("Baselines of TTA* Table I").
 """
 
@@ -10,9 +12,12 @@ from __future__ import annotations
 
 from reference.baselines.cot import CoTConfig, run_cot
 from reference.baselines.episode import Budget
+from reference.baselines.llm_mcts import MCTSConfig as BeliefMCTSConfig
+from reference.baselines.llm_mcts import run_llm_mcts
 from reference.baselines.llm_mcts_oracle import MCTSConfig, run_llm_mcts_oracle
 from reference.baselines.progprompt import ProgPromptConfig, run_progprompt
 from reference.golden import Case, Suite
+from reference.harness.belief_transcripts import TranscriptSimulator
 from reference.harness.transcripts import TranscriptError, TranscriptWorld, transcript_llm
 from reference.llm import LLMError
 
@@ -22,11 +27,14 @@ METHODS = {
                                  "When execution fails, CoT regenerates the full plan")),
     "progprompt": (run_progprompt, ProgPromptConfig, ("Singh et al. 2023; TTA* Sec. IV-B",
                                                       "ProgPrompt replans from the failure point.")),
+    "llm_mcts": (run_llm_mcts, BeliefMCTSConfig, ("Zhao et al. 2023 Sec. 4; TTA* Sec. IV-B",
+                                                  "LLM-MCTS, a tree-search-based method, also performs holistic replanning.")),
     "llm_mcts_oracle": (run_llm_mcts_oracle, MCTSConfig, ("Zhao et al. 2023; TTA* Sec. IV-B",
                                             "LLM-MCTS, a tree-search-based method, also performs holistic replanning.")),
 }
 EXPECTED = ("success", "gcr", "exec", "actions", "tried", "valid", "llm_calls", "expansions", "reason", "trace",
             "final_state")
+SIMULATED = ("llm_mcts",)  # methods that simulate on belief worlds: their input carries a `belief` transcript
 TASKS = [("base", "simple", 0), ("base", "simple", 7), ("base", "hard", 1), ("base", "hard", 20),
          ("novel_object", "simple", 2), ("novel_scene", "hard", 3), ("novel_task", "hard", 0),
          ("novel_composition", "hard", 1)]
@@ -40,8 +48,9 @@ def runner(method: str):
             config, budget = config_type(**data["config"]), Budget(**data["budget"])
         except (KeyError, TypeError) as exc:
             raise TranscriptError(f"config or budget: malformed ({exc})") from None
+        extra = {"simulator": TranscriptSimulator(data.get("belief"))} if method in SIMULATED else {}
         result = run(data["goal"], TranscriptWorld(data["world"]), 0, transcript_llm(data["llm"]), data["seed"],
-                     config, budget)
+                     config, budget, **extra)
         return {key: result[key] for key in EXPECTED}
     return run_case
 
@@ -50,6 +59,8 @@ def cases(method: str):
     def make() -> list[Case]:
         from llm_stub.household import ScriptedHouseholdLLM
         from reference.harness import household
+        from reference.harness.belief_transcripts import RecordingSimulator
+        from reference.harness.belief_world import BeliefSimulator
         from reference.harness.transcripts import RecordingLLM, RecordingWorld
 
         run, config_type, (ref, quote) = METHODS[method]
@@ -59,9 +70,13 @@ def cases(method: str):
             agent_world, start = household.agent_world(record)
             world, llm = RecordingWorld(agent_world, start), RecordingLLM(ScriptedHouseholdLLM())
             config, budget = config_type(), Budget()
-            run(record["goal_text"], world, start, llm, 0, config, budget)
+            simulator = RecordingSimulator(BeliefSimulator()) if method in SIMULATED else None
+            extra = {"simulator": simulator} if simulator else {}
+            run(record["goal_text"], world, start, llm, 0, config, budget, **extra)
             data = {"goal": record["goal_text"], "seed": 0, "config": config.as_dict(), "budget": budget.as_dict(),
                     "llm": llm.calls, "world": world.transcript}
+            if simulator:
+                data["belief"] = simulator.transcript
             out.append(Case(f"{split}-{difficulty}-{index:04d}", f"{method} on {record['id']}", ref, quote, data))
         return out
     return make
