@@ -15,6 +15,7 @@ from __future__ import annotations
 import random
 import re
 from dataclasses import dataclass
+from functools import lru_cache
 
 from llm_stub import household_skills as skills
 from llm_stub.household_knowledge import NEAR_TARGETS, OPENABLE, location_prior, parse_goal, rooms_of, siblings
@@ -206,7 +207,7 @@ class ScriptedHouseholdLLM:
         rng = s.rng
         obs, hist = observation(block(s.text, "Observation")), history(s.text)
         kind, args, _ = self._current(s, info, obs, hist)
-        ranked = skills.next_actions(kind, args, obs, hist)
+        ranked = list(_ranked_actions(s.text, kind, tuple(args)))
         h = s.horizon(len(hist))  # this line has len(hist) lines before it in the episode's script
         if not ranked or rng.random() < P_UNPARSEABLE * h:
             return f"I would look around the {obs.room[0] if obs.room else 'house'} first."
@@ -239,6 +240,12 @@ class ScriptedHouseholdLLM:
 
 
 _SUBTASK_LINE = re.compile(r"^[A-Z][A-Za-z]*\(.*\)$")
+
+
+@lru_cache(maxsize=256)  # the n samples of a request rank the same prompt alike: rank it once
+def _ranked_actions(text: str, kind: str, args: tuple[str, ...]) -> tuple[str, ...]:
+    """The skill model's ranked next actions for the subtask ``kind(args)`` on the prompt ``text``."""
+    return tuple(skills.next_actions(kind, list(args), observation(block(text, "Observation")), history(text)))
 
 
 def _guess_location(obj: str, obs, rng: random.Random, temperature: float) -> str:

@@ -20,6 +20,7 @@ It never sees the apartment: only what a prompt's observation shows.
 from __future__ import annotations
 
 import re
+from functools import lru_cache
 
 # The object classes it knows, by kind (its own list; a model knows what a plate is).
 OBJECT_KINDS = {
@@ -171,6 +172,11 @@ def parse_goal(goal_text: str) -> list[dict]:
     "general": read by a general pattern (an unfamiliar phrasing)}. Clauses it cannot read at all
     are returned as {"relation": None, "text": clause}.
     """
+    return [dict(clause) for clause in _parse_goal(goal_text)]  # fresh dicts: callers may change them
+
+
+@lru_cache(maxsize=1024)  # every sample of every request reads the goal again: parse each text once
+def _parse_goal(goal_text: str) -> tuple[dict, ...]:
     text = goal_text.strip().rstrip(".").strip()
     clauses = [c.strip() for c in re.split(r",\s*(?:and\s+)?|\s+and\s+", text) if c.strip()]
     out = []
@@ -187,4 +193,4 @@ def parse_goal(goal_text: str) -> list[dict]:
             out.append(_clause(relation, m.groupdict().get("obj"), m.group("target"), state, True))
         else:
             out.append({"relation": None, "text": clause})
-    return out
+    return tuple(out)

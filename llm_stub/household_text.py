@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 _ITEM = re.compile(r"^\s*([A-Za-z0-9_]+) \((\d+)\)(?: \[([A-Z_, ]+)\])?(?: (on|inside) ([A-Za-z0-9_]+) \((\d+)\))?")
 _REF = re.compile(r"([A-Za-z0-9_]+) \((\d+)\)")
@@ -44,11 +45,22 @@ class Observation:
         return next((i for c, i in self.holding if c == cls), None)
 
 
+# A request's n samples, and the future requests of one expansion, read the same texts: each reading
+# below is computed once per text (bounded caches) and handed out as a fresh object callers may change.
+_READINGS = 1024
+
+
 def sections(text: str) -> dict[str, str]:
     """The one-line sections (``Goal:``, ``Subtask:``, ``Style:``, ``Next action:``) of a prompt."""
+    return dict(_sections(text))
+
+
+@lru_cache(maxsize=_READINGS)
+def _sections(text: str) -> dict[str, str]:
     return {m.group(1): m.group(2).strip() for m in _SECTION.finditer(text)}
 
 
+@lru_cache(maxsize=_READINGS)
 def block(text: str, label: str) -> str:
     """A multi-line section: the lines after ``label:`` up to the next ``Label:`` line."""
     lines = text.splitlines()
@@ -66,11 +78,22 @@ def block(text: str, label: str) -> str:
 
 def history(text: str) -> list[str]:
     """The script lines of ``Actions so far:`` (the instruction after the block is not one of them)."""
-    return [line.strip() for line in block(text, "Actions so far").splitlines() if line.strip().startswith("[")]
+    return list(_history(text))
+
+
+@lru_cache(maxsize=_READINGS)
+def _history(text: str) -> tuple[str, ...]:
+    return tuple(line.strip() for line in block(text, "Actions so far").splitlines() if line.strip().startswith("["))
 
 
 def observation(text: str) -> Observation:
     """Parse the compact observation text (also accepts it embedded in a whole prompt)."""
+    read = _observation(text)
+    return Observation(read.room, dict(read.rooms), list(read.holding), set(read.close), dict(read.visible))
+
+
+@lru_cache(maxsize=_READINGS)
+def _observation(text: str) -> Observation:
     obs = Observation()
     for line in text.splitlines():
         key, _, rest = line.partition(": ")

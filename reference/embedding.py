@@ -61,7 +61,14 @@ def features(text: str) -> list[tuple[str, float]]:
 
 def bucket(feature: str) -> int:
     """Step 3: the component a feature lands in."""
-    return int.from_bytes(hashlib.sha256(feature.encode("utf-8")).digest()[:4], "big") % DIMENSIONS
+    index = _BUCKETS.get(feature)
+    if index is None:
+        index = _BUCKETS[feature] = int.from_bytes(hashlib.sha256(feature.encode("utf-8")).digest()[:4], "big") \
+            % DIMENSIONS
+    return index
+
+
+_BUCKETS: dict[str, int] = {}  # features repeat across texts (words, trigrams): each is hashed once per process
 
 
 def hashgram(text: str) -> Vector:

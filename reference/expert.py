@@ -30,6 +30,7 @@ from reference.embedding import Embedder, Indexed, Vector, length
 TOP_K = 8
 SIMILAR = 0.6
 DISSIMILAR = 0.3
+RELEVANT_MEMO = 4096  # D_rel choices and vector lengths kept per index (a bound on memory, not on results)
 _INSTANCE = re.compile(r"\s*\(\d+(?:\.\d+)?\)")
 
 
@@ -88,26 +89,51 @@ class ExpertIndex:
         self.goal_groups = [(text, by_text[text], [i for i, s in enumerate(self.segments) if s.subtask == text])
                             for text in unique_goals]
         self.history_vectors = [Indexed(v) for v in embedder.embed([history_text(s.actions) for s in self.segments])]
-        self.state_vectors = [[Indexed(v) for v in embedder.embed(list(s.observations))] for s in self.segments]
+        observation_vectors: dict[str, Indexed] = {}  # one vector per distinct text: similarities memoised by id
+        self.state_vectors = [[observation_vectors.setdefault(o, Indexed(v)) for o, v in
+                               zip(s.observations, embedder.embed(list(s.observations)))] for s in self.segments]
         self.containing: dict[str, list[int]] = {}  # action key -> segments that contain it, in D_expert order
         for i, keys in enumerate(self.keys):
             for key in sorted(set(keys)):
                 self.containing.setdefault(key, []).append(i)
+        # Memoised by the subtask text alone, which recurs across searches and episodes:
+        self._goal_ranking: dict[str, list] = {}  # subtask -> goal groups by decreasing goal similarity
+        self._key_cost: dict[tuple[str, str], float] = {}  # (subtask, action key) -> C_key (Eq. 9)
+        self._state_sims: tuple[str, dict[int, float]] = ("", {})  # the last observation's sims, by vector id
+        self._lengths: dict[str, float] = {}  # text -> |E(text)|
+        self._relevant: dict[tuple[str, str], Relevant] = {}  # (subtask, start observation) -> D_rel; the
+        # seeds of one task start their first subtask in the same observation
 
     def relevant(self, subtask: str, start_observation: str) -> Relevant:
         """D_rel (Eq. 3) and its weights (Eq. 4) for a subtask that starts in ``start_observation``."""
+        memo = (subtask, start_observation)
+        rel = self._relevant.get(memo)
+        if rel is None:
+            if len(self._relevant) >= RELEVANT_MEMO:
+                self._relevant.clear()
+            rel = self._relevant[memo] = self._rank_relevant(subtask, start_observation)
+        return rel
+
+    def _rank_relevant(self, subtask: str, start_observation: str) -> Relevant:
         goal_vec, obs_vec = self.embedder.embed([subtask, start_observation])
-        goal_len, obs_len = length(goal_vec), length(obs_vec)
+        goal_len, obs_len = self._length_of(subtask, goal_vec), self._length_of(start_observation, obs_vec)
         # Exact top-K by (goal + state) / 2, ties by index, without scoring every segment: visit segments
         # by decreasing goal similarity and stop once even a perfect state match could not enter the top K.
-        by_goal = sorted(((vec.sim(goal_vec, goal_len), members) for _, vec, members in self.goal_groups),
-                         key=lambda item: -item[0])
+        by_goal = self._goal_ranking.get(subtask)
+        if by_goal is None:
+            by_goal = self._goal_ranking[subtask] = sorted(
+                ((vec.sim(goal_vec, goal_len), members) for _, vec, members in self.goal_groups),
+                key=lambda item: -item[0])
         ranked: list[tuple[float, int, float]] = []
+        state_sims = self._similarities_to(start_observation)  # segments may share a start observation
         for goal_sim, members in by_goal:
             if len(ranked) >= self.top_k and -(goal_sim + 1.0) / 2.0 > ranked[self.top_k - 1][0]:
                 break
             for i in members:
-                state_sim = self.state_vectors[i][0].sim(obs_vec, obs_len)
+                start = self.state_vectors[i][0]
+                state_sim = state_sims.get(id(start))
+                if state_sim is None:
+                    state_sim = state_sims[id(start)] = start.sim(obs_vec, obs_len)
                 ranked.append((-(goal_sim + state_sim) / 2.0, i, goal_sim))
             ranked.sort()
             del ranked[self.top_k:]
@@ -115,6 +141,22 @@ class ExpertIndex:
         goal_sims = tuple(goal_sim for _, _, goal_sim in chosen)
         return Relevant(tuple(i for _, i, _ in chosen), goal_sims,
                         tuple(costs.softmax_weights(goal_sims, self.temperature)) if chosen else ())
+
+    def _length_of(self, text: str, vector: Vector) -> float:
+        """|E(text)|, computed once per text (subtasks and observations recur; E is deterministic)."""
+        value = self._lengths.get(text)
+        if value is None:
+            if len(self._lengths) >= RELEVANT_MEMO:
+                self._lengths.clear()
+            value = self._lengths[text] = length(vector)
+        return value
+
+    def _similarities_to(self, observation: str) -> dict[int, float]:
+        """sim(E(observation), v) of D_expert observation vectors v already computed, by id(v), for the
+        last observation asked about."""
+        if self._state_sims[0] != observation:
+            self._state_sims = (observation, {})
+        return self._state_sims[1]
 
     def state_set(self, rel: Relevant, parent_length: int, action: str) -> list[Indexed]:
         """S of Eq. 5: D_rel observations at the parent's trajectory length or before the same action."""
@@ -129,7 +171,7 @@ class ExpertIndex:
     def d_prog(self, subtask: str, action: str) -> tuple[list[tuple[str, ...]], str]:
         """D_prog of Eq. 9 for ``action``, reduced to the class that C_key uses, and that class's name."""
         goal_vec = self.embedder.embed([subtask])[0]
-        goal_len = length(goal_vec)
+        goal_len = self._length_of(subtask, goal_vec)
         classes: dict[str, list[tuple[str, ...]]] = {"similar": [], "miscellaneous": [], "dissimilar": []}
         goal_sims: dict[int, float] = {}  # segments share goal vectors: compute each similarity once
         for i in self.containing.get(action_key(action), []):
@@ -152,16 +194,26 @@ class ExpertIndex:
         action would be taken (it is tried only when the node is popped).
         """
         h_vec, obs_vec = self.embedder.embed([history_text([*history, action]), observation])
-        h_len, obs_len = length(h_vec), length(obs_vec)
+        h_len, obs_len = length(h_vec), self._length_of(observation, obs_vec)
         path_sims = [self.history_vectors[i].sim(h_vec, h_len) for i in rel.indices]
         path = costs.c_path(path_sims, rel.weights)
-        state = costs.c_state([s.sim(obs_vec, obs_len) for s in self.state_set(rel, len(history), action)])
+        sims = self._similarities_to(observation)  # the k candidates of one expansion share the observation
+        state_sims = []
+        for s in self.state_set(rel, len(history), action):
+            value = sims.get(id(s))
+            if value is None:
+                value = sims[id(s)] = s.sim(obs_vec, obs_len)
+            state_sims.append(value)
+        state = costs.c_state(state_sims)
         return path, state, costs.g(path, state, self.alpha)
 
     def future_cost(self, subtask: str, action: str, future_lengths: Sequence[int]) -> tuple[float, float, float]:
         """(C_action, C_key, h) of Eq. 6-9."""
         act = costs.c_action(future_lengths)
-        key = costs.c_key(action_key(action), self.d_prog(subtask, action)[0])
+        memo = (subtask, action_key(action))  # C_key depends on the subtask and the action's key only
+        key = self._key_cost.get(memo)
+        if key is None:
+            key = self._key_cost[memo] = costs.c_key(memo[1], self.d_prog(subtask, action)[0])
         return act, key, costs.h(act, key, self.alpha)
 
     def score(self, rel: Relevant, subtask: str, history: Sequence[str], observation: str,
