@@ -101,12 +101,12 @@ class ExpertIndex:
         self._key_cost: dict[tuple[str, str], float] = {}  # (subtask, action key) -> C_key (Eq. 9)
         self._state_sims: tuple[str, dict[int, float]] = ("", {})  # the last observation's sims, by vector id
         self._lengths: dict[str, float] = {}  # text -> |E(text)|
-        self._relevant: dict[tuple[str, str], Relevant] = {}  # (subtask, start observation) -> D_rel; the
+        self._relevant: dict[tuple, Relevant] = {}  # (subtask, start observation, K, T) -> D_rel; the
         # seeds of one task start their first subtask in the same observation
 
     def relevant(self, subtask: str, start_observation: str) -> Relevant:
         """D_rel (Eq. 3) and its weights (Eq. 4) for a subtask that starts in ``start_observation``."""
-        memo = (subtask, start_observation)
+        memo = (subtask, start_observation, self.top_k, self.temperature)
         rel = self._relevant.get(memo)
         if rel is None:
             if len(self._relevant) >= RELEVANT_MEMO:
