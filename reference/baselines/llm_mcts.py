@@ -194,10 +194,16 @@ def simulate(agent: _Agent, root: TreeNode, state, history: list[str]) -> None:
 def select(node: TreeNode, c_puct: float, banned=frozenset()) -> str | None:
     """PUCT over the node's proposed actions, leaving out those that failed in every sampled world
     tried so far and those the real world refused here; ties: first proposed."""
+    return puct_choice(node, c_puct, lambda action: action in banned or (node.refused.get(action, 0)
+                                                                          and not node.worked.get(action, 0)))
+
+
+def puct_choice(node, c_puct: float, skip) -> str | None:
+    """argmax over ``node.priors`` not ``skip``ped of Q + c_puct * P * sqrt(N + 1) / (1 + n); ties: first proposed."""
     total = sum(node.visits.values())
     best, best_score = None, -math.inf
     for action, prior in node.priors.items():
-        if action in banned or (node.refused.get(action, 0) and not node.worked.get(action, 0)):
+        if skip(action):
             continue
         n = node.visits.get(action, 0)
         q = node.totals.get(action, 0.0) / n if n else 0.0

@@ -22,13 +22,12 @@ its subtree kept (docs/spec-notes.md ("Baselines"), P7-P8).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
 from reference import prompts
 from reference.baselines.episode import Budget, Episode
-from reference.baselines.llm_mcts import MCTSConfig  # the same configuration as the belief version
+from reference.baselines.llm_mcts import MCTSConfig, puct_choice  # shared with the belief version
 from reference.llm import LLM, LLMRequest
 from reference.parsing import parse_action
 from reference.tta import HouseholdWorld
@@ -112,17 +111,7 @@ def simulate(world, llm, goal, seed, config, ep: Episode, root: TreeNode) -> boo
 
 def select(node: TreeNode, c_puct: float) -> str | None:
     """PUCT over the node's proposed actions that are not known to be invalid; ties: first proposed."""
-    total = sum(node.visits.values())
-    best, best_score = None, -math.inf
-    for action, prior in node.priors.items():
-        if action in node.children and node.children[action] is None:
-            continue
-        n = node.visits.get(action, 0)
-        q = node.totals.get(action, 0.0) / n if n else 0.0
-        score = q + c_puct * prior * math.sqrt(total + 1) / (1 + n)
-        if score > best_score:
-            best, best_score = action, score
-    return best
+    return puct_choice(node, c_puct, lambda action: action in node.children and node.children[action] is None)
 
 
 def expand(world, llm, goal, seed, config, ep: Episode, node: TreeNode) -> None:
