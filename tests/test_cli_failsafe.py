@@ -269,7 +269,8 @@ def test_ctrl_c_during_tta_leaves_the_recording_and_trace_byte_identical(tmp_pat
     record.write_bytes(b"old recording\n")
     trace.write_bytes(b"old trace\n")
     before = snapshot(tmp_path)
-    status, err, _ = interrupt(start("tta", "--task", "3", "--record", record, "--trace", trace), after=2.0)
+    # the episode takes about 1.7 s on an idle machine; 0.8 s is well inside it and well past start-up (0.3 s)
+    status, err, _ = interrupt(start("tta", "--task", "3", "--record", record, "--trace", trace), after=0.8)
     assert status == 130 and err.strip().splitlines()[-1] == "lhref: interrupted" and "Traceback" not in err
     assert snapshot(tmp_path) == before  # no partial output, no temporary file left behind
 
@@ -295,7 +296,12 @@ def test_ctrl_c_during_fixtures_record_keeps_the_committed_recording(tmp_path):
             "sys.exit(main(['fixtures', 'record', '--only', 'tta-base-hard-0003']))")
     proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT,
                             env={**os.environ, "PYTHONPATH": str(ROOT)})
-    status, err, _ = interrupt(proc, after=2.0)
+    # interrupt while the episode runs: once its temporary recording exists (a fixed delay can land after the
+    # command ended, during interpreter shutdown, when Python no longer answers SIGINT with KeyboardInterrupt)
+    deadline = time.monotonic() + 60
+    while not list(recorded.glob(".tta-base-hard-0003.jsonl.*.tmp")) and time.monotonic() < deadline:
+        time.sleep(0.02)
+    status, err, _ = interrupt(proc, after=0.3)
     assert status == 130 and "lhref: interrupted" in err and "Traceback" not in err
     assert snapshot(recorded) == before
 
