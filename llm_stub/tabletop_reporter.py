@@ -351,7 +351,6 @@ def _look_fixtures(slots, after, blocks):
     """Every fixture holds three blocks of three colours inside its L (the slots in its frame, a = the edge)."""
     edge = _edge()
     for fx in of(after, "fixture"):
-        c, s = math.cos(fx.get("yaw", 0.0)), math.sin(fx.get("yaw", 0.0))
         ox, oy = xy(fx)
         held = [b for b in blocks if b.get("level", 0) == 0 and math.dist(xy(b), (ox, oy)) <= 2 * edge]
         if len(held) < 3 or len({b["color"] for b in held[:3]}) < 3:

@@ -53,7 +53,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     modules = _command_modules()
     for module in modules:
-        module.register(sub)
+        if hasattr(module, "register"):  # a module may hold only benchmarks (register_bench)
+            module.register(sub)
     benches = [m for m in modules if hasattr(m, "register_bench")]
     if not benches:
         return parser

@@ -22,10 +22,6 @@ TABLE2_METHODS = ("tta", "global_astar", "global_astar_oracle", "max", "freq", "
 SCALING_METHODS = ("tta", "cot", "progprompt", "llm_mcts", "global_astar")
 
 
-def register(sub) -> None:
-    """No top-level command; this module only adds benchmarks."""
-
-
 def _common(parser, seeds: int = 3) -> None:
     parser.add_argument("--seeds", type=int, default=seeds, help=f"episode seeds 0..N-1 (default {seeds})")
     parser.add_argument("--limit", type=int, default=None, help="first N tasks of each split (default: all)")

@@ -30,10 +30,6 @@ TABLETOP_TASKS = ("A", "B", "C", "D")
 SEED = 0
 
 
-def register(sub) -> None:
-    """Only a benchmark: `lhref bench real` (see `register_bench`)."""
-
-
 def register_bench(bench_sub) -> None:
     from reference.harness.llms import add_llm_arguments
 

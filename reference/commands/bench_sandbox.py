@@ -14,10 +14,6 @@ import statistics
 import time
 
 
-def register(subparsers) -> None:  # the bench lives under `lhref bench`; no top-level command
-    pass
-
-
 def register_bench(bench_subparsers) -> None:
     bench = bench_subparsers.add_parser(
         "sandbox", help="per-plan overhead of the sandbox's process layer (target: median <= 30 ms)",

@@ -24,10 +24,6 @@ BUDGET_METHODS = ("tta", "cot", "progprompt", "llm_mcts", "global_astar", "llm_m
 SENSITIVITY_CORRELATIONS = ("independent", "episode")
 
 
-def register(sub) -> None:
-    """No top-level command; this module only adds benchmarks."""
-
-
 def _positive_ints(text: str) -> list[int]:
     try:
         values = [int(v) for v in text.split(",") if v.strip()]

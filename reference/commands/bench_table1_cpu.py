@@ -13,10 +13,6 @@ import json
 import resource
 
 
-def register(sub) -> None:
-    """No top-level command; this module only adds a benchmark."""
-
-
 def register_bench(bench) -> None:
     p = bench.add_parser("table1-cpu", help="CPU seconds of `bench table1`, estimated on N tasks per split")
     p.add_argument("--tasks", type=int, default=6, help="tasks per split, spread over it (default 6)")

@@ -10,10 +10,6 @@ import time
 from reference.harness import files
 
 
-def register(sub) -> None:
-    """No top-level command; this module only adds benchmarks."""
-
-
 def register_bench(bench) -> None:
     parser = bench.add_parser("overhead", help="TTA* harness time per LLM call, the LLM's own time excluded",
                               description="Runs TTA* on hard Base tasks with the scripted LLM, times the LLM calls "

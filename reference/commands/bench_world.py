@@ -19,10 +19,6 @@ TARGETS = {"load": 5.0, "execute": 25.0, "search": 40.0}
 EXIT_GATE_FAILED = 1
 
 
-def register(sub) -> None:
-    """No top-level command; this module only adds a benchmark."""
-
-
 def register_bench(bench) -> None:
     parser = bench.add_parser(
         "world", help="load, execute and search phases of our world against evolving_graph",

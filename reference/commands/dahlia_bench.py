@@ -22,10 +22,6 @@ from reference.harness.tabletop import TabletopWorld, plan_interface, tabletop_e
 TOLERANCE_GRID = (0.25, 0.5, 0.75, 1.0, 1.5)
 
 
-def register(subparsers) -> None:
-    """Benchmarks only."""
-
-
 def register_bench(bench_subparsers) -> None:
     rep = bench_subparsers.add_parser(
         "dahlia-reporter", help="the DAHLIA reporter's verdicts against ground truth, per task",

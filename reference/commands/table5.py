@@ -23,10 +23,6 @@ PAPER = {"lift_block": (100, 100), "rotate_block": (94, 98), "turn_on_switch": (
          "top_burner": (90, 96), "bottom_burner": (90, 98), "slider_cabinet": (100, 100), "hinge_cabinet": (96, 98)}
 
 
-def register(subparsers) -> None:
-    """No top-level command: Table V is a benchmark only."""
-
-
 def register_bench(bench_subparsers) -> None:
     bench = bench_subparsers.add_parser(
         "table5", help="DAHLIA Table V: SR per CALVIN / Franka Kitchen subtask, planner-only vs full",
