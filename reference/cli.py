@@ -12,14 +12,16 @@ import importlib
 import os
 import pkgutil
 import sys
+import threading
 
 import reference
 from reference import commands
 from reference.commands import CommandError
-from reference.harness import files
+from reference.harness import bounds, files
 
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
+EXIT_TERMINATED = 143  # 128 + SIGTERM, as a shell reports a process SIGTERM ended
 
 
 def _command_modules():
@@ -70,7 +72,8 @@ _depth = 0  # main() nested inside main() (fixtures record/verify run commands i
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run one command; every failure ends as one `lhref: error:` line (exit 2), Ctrl-C as exit 130.
+    """Run one command; every failure ends as one `lhref: error:` line (exit 2), Ctrl-C as exit 130,
+    SIGTERM as exit 143 after the same clean-up (worker pools stopped, staged writes discarded).
 
     Staged writes (`reference.harness.files`) land only when the command succeeds. A nested call
     passes Ctrl-C up instead of answering it, so the outer command stops at once.
@@ -82,14 +85,19 @@ def main(argv: list[str] | None = None) -> int:
     except UsageError:
         return EXIT_BAD_INPUT
     _depth += 1
+    if _depth == 1 and threading.current_thread() is threading.main_thread():
+        bounds.terminate_as_interrupt()
     try:
         status = int(args.handler(args) or 0)
         files.commit_staged()
         return status
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
         files.discard_staged()
         if _depth > 1:
             raise
+        if isinstance(exc, bounds.Terminated):
+            print("lhref: terminated", file=sys.stderr)
+            return EXIT_TERMINATED
         print("lhref: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
     except BrokenPipeError:  # the reader went away (`lhref ... | head`): nothing left to say

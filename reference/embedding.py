@@ -42,10 +42,12 @@ class Embedder(Protocol):
     def embed(self, texts: Sequence[str]) -> list[Vector]: ...
 
 
+_ASCII_LOWER = {c: c + 32 for c in range(ord("A"), ord("Z") + 1)}  # str.lower() would also fold non-ASCII
+
+
 def words(text: str) -> list[str]:
     """Step 1: ASCII-lower-cased runs of ASCII letters and digits."""
-    lowered = "".join(chr(ord(c) + 32) if "A" <= c <= "Z" else c for c in text)
-    return [w for w in _SEPARATOR.split(lowered) if w]
+    return [w for w in _SEPARATOR.split(text.translate(_ASCII_LOWER)) if w]
 
 
 def features(text: str) -> list[tuple[str, float]]:
@@ -71,14 +73,38 @@ def bucket(feature: str) -> int:
 _BUCKETS: dict[str, int] = {}  # features repeat across texts (words, trigrams): each is hashed once per process
 
 
+# Step 3 sums each component exactly. The weights are multiples of 0.5, so every partial sum is exact
+# in binary floating point and plain addition in any order gives the exact sum: hashgram adds a word's
+# features (its word feature and trigrams, bucketed once per word) and then the bigrams, not in step 2's
+# order, with the same result (tests/test_embedding.py checks it against summing `features`).
+assert all((2 * w).is_integer() for w in (WORD_WEIGHT, BIGRAM_WEIGHT, TRIGRAM_WEIGHT))
+_WORD_BUCKETS: dict[str, tuple[tuple[int, float], ...]] = {}
+
+
+def _word_buckets(word: str) -> tuple[tuple[int, float], ...]:
+    """(component, weight) of a word's own features: ``w:`` and its ``c:`` trigrams."""
+    out = _WORD_BUCKETS.get(word)
+    if out is None:
+        padded = "#" + word + "#"
+        out = _WORD_BUCKETS[word] = ((bucket("w:" + word), WORD_WEIGHT),) + tuple(
+            (bucket("c:" + padded[i:i + 3]), TRIGRAM_WEIGHT) for i in range(len(padded) - 2))
+    return out
+
+
 def hashgram(text: str) -> Vector:
     """The ``hashgram-v1`` vector of one text (steps 1-4)."""
-    sums: dict[int, list[float]] = {}
-    for feature, weight in features(text):
-        sums.setdefault(bucket(feature), []).append(weight)
+    ws = words(text)
+    sums: dict[int, float] = {}
+    get = sums.get
+    for w in ws:
+        for index, weight in _word_buckets(w):
+            sums[index] = get(index, 0.0) + weight
+    for a, b in zip(ws, ws[1:]):
+        index = bucket("b:" + a + " " + b)
+        sums[index] = get(index, 0.0) + BIGRAM_WEIGHT
     vector = [0.0] * DIMENSIONS
-    for index, weights in sums.items():
-        vector[index] = math.fsum(weights)
+    for index, total in sums.items():
+        vector[index] = total
     length = math.sqrt(math.fsum(x * x for x in vector))
     if length == 0.0:
         return tuple(vector)

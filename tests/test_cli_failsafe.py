@@ -361,3 +361,75 @@ def test_a_replayed_recording_cannot_also_be_the_one_written(tmp_path):
     one_error_line(lhref("dahlia", "--task", "A", "--llm", f"replay:{recording}", "--record", recording),
                    "is the recording --llm replays")
     assert recording.read_text(encoding="utf-8") == ""
+
+
+def _pool_workers(pid: int) -> list[int]:
+    """The multiprocessing workers whose parent is ``pid`` (Linux /proc)."""
+    out = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            parent = int(stat.read_text().rsplit(")", 1)[1].split()[1])
+            command = (stat.parent / "cmdline").read_bytes()
+        except OSError:
+            continue
+        if parent == pid and b"spawn_main" in command:
+            out.append(int(stat.parent.name))
+    return out
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"
+
+
+def _bench_with_two_workers() -> tuple[subprocess.Popen, list[int]]:
+    proc = start("bench", "table1", "--seeds", "1", "--limit", "40", "--workers", "2")
+    deadline = time.monotonic() + 60
+    while len(workers := _pool_workers(proc.pid)) < 2 and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(1.0)  # the workers are running episodes
+    assert proc.poll() is None and len(workers) == 2, "no pool of two, or the benchmark ended before the signal"
+    return proc, workers
+
+
+def _gone_within(pids: list[int], seconds: float) -> bool:
+    deadline = time.monotonic() + seconds
+    while any(_alive(p) for p in pids) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    return not any(_alive(p) for p in pids)
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux") or (os.cpu_count() or 1) < 2,
+                    reason="reads /proc; needs 2 CPUs for a pool")
+def test_sigterm_stops_a_benchmark_and_its_worker_pool():
+    proc, workers = _bench_with_two_workers()
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    err = err.decode("utf-8", "replace")
+    assert proc.returncode == 143 and err.strip().splitlines()[-1] == "lhref: terminated" and "Traceback" not in err
+    assert _gone_within(workers, 10.0), "a worker outlived the command"
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc; PR_SET_PDEATHSIG is Linux's")
+def test_a_worker_busy_with_a_long_job_ends_when_its_parent_is_killed_outright():
+    # a worker between jobs would end anyway (its job queue closes); one inside a long job only by the
+    # kernel's parent-death signal
+    code = ("import multiprocessing, sys, time\n"
+            "from reference.harness.bounds import ignore_interrupts\n"
+            "if __name__ == '__main__':\n"
+            "    pool = multiprocessing.get_context('spawn').Pool(1, initializer=ignore_interrupts)\n"
+            "    pool.apply_async(time.sleep, (120,))\n"
+            "    time.sleep(2.0)\n"
+            "    print('ready', flush=True)\n"
+            "    time.sleep(120)\n")
+    proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT,
+                            env={**os.environ, "PYTHONPATH": str(ROOT)})
+    assert proc.stdout.readline() == b"ready\n"
+    workers = _pool_workers(proc.pid)
+    assert len(workers) == 1
+    proc.kill()  # SIGKILL: no clean-up runs in the parent
+    proc.communicate(timeout=60)
+    assert _gone_within(workers, 10.0), "a worker outlived its killed parent"

@@ -2,6 +2,7 @@
 
 import hashlib
 import math
+import re
 
 from hypothesis import given
 from hypothesis import strategies as st
@@ -22,6 +23,35 @@ def test_features_in_their_defined_order():
 
 def test_bucket_is_sha256_mod_dimensions():
     assert bucket("w:plate") == int.from_bytes(hashlib.sha256(b"w:plate").digest()[:4], "big") % DIMENSIONS
+
+
+def _hashgram_by_the_steps(text: str) -> tuple[float, ...]:
+    """Steps 2-4 as docs/embedding.md writes them: each feature in order, components summed with fsum."""
+    sums: dict[int, list[float]] = {}
+    for feature, weight in features(text):
+        sums.setdefault(bucket(feature), []).append(weight)
+    vector = [0.0] * DIMENSIONS
+    for index, weights in sums.items():
+        vector[index] = math.fsum(weights)
+    length = math.sqrt(math.fsum(x * x for x in vector))
+    return tuple(vector) if length == 0.0 else tuple(x / length for x in vector)
+
+
+def _lower_by_the_steps(text: str) -> str:
+    return "".join(chr(ord(c) + 32) if "A" <= c <= "Z" else c for c in text)
+
+
+@given(st.text(alphabet=st.sampled_from("abcXYZ019 _-<>()[]#äÄß\u0130\u212a"), max_size=120) | st.text(max_size=80))
+def test_hashgram_equals_the_steps_bit_for_bit(text):
+    # hashgram sums per word, in another order than step 2: exact since the weights are multiples of 0.5
+    assert hashgram(text) == _hashgram_by_the_steps(text)
+    assert words(text) == [w for w in re.split("[^a-z0-9]+", _lower_by_the_steps(text)) if w]
+
+
+def test_hashgram_equals_the_steps_on_long_observations_with_repeated_words():
+    text = " ".join(f"<plate> ({i}) ON <kitchen_table> ({i % 7}) CLOSED" for i in range(300))
+    assert hashgram(text) == _hashgram_by_the_steps(text)
+    assert hashgram(text) == hashgram(text)  # the per-word cache changes nothing
 
 
 @given(st.text(max_size=60))

@@ -20,6 +20,7 @@ TABLE1_SPLITS = (("base", "simple"), ("base", "hard"), ("novel_scene", "simple")
                  ("novel_task", "hard"), ("novel_composition", "hard"))
 TABLE2_METHODS = ("tta", "global_astar", "global_astar_oracle", "max", "freq", "g_only", "h_only")
 SCALING_METHODS = ("tta", "cot", "progprompt", "llm_mcts", "global_astar")
+CHUNKS_PER_WORKER = 64
 
 
 def _common(parser, seeds: int = 3) -> None:
@@ -124,7 +125,10 @@ def run_jobs(jobs: list[tuple], workers: int, llm_spec: tuple | None = None) -> 
         return out
     import multiprocessing
 
-    size = max(1, math.ceil(len(jobs) / (workers * 8)))
+    # Many small chunks: a worker that finishes early takes the next one, so the run does not wait on one
+    # long last chunk (episodes differ 100-fold in cost); each chunk still keeps a task's seeds together
+    # for the per-process caches. Results do not depend on the chunking.
+    size = max(1, math.ceil(len(jobs) / (workers * CHUNKS_PER_WORKER)))
     chunks = [jobs[i:i + size] for i in range(0, len(jobs), size)]
     out: list[dict] = []
     from reference.harness.bounds import ignore_interrupts

@@ -1,4 +1,5 @@
-"""Limits on what a command may start: worker processes at most the CPU count, workers deaf to Ctrl-C."""
+"""Limits on what a command may start: worker processes at most the CPU count, workers deaf to Ctrl-C and
+bound to their parent, SIGTERM handled like Ctrl-C."""
 
 from __future__ import annotations
 
@@ -24,6 +25,39 @@ def cap_workers(requested: int) -> int:
     return requested
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised where Ctrl-C would be, so the same clean-up runs: staged writes are discarded and a
+    worker pool is stopped on the way out (the default action would kill the parent alone and leave its
+    workers running)."""
+
+
+def _raise_terminated(signum, frame) -> None:
+    raise Terminated
+
+
+def terminate_as_interrupt() -> None:
+    """SIGTERM raises `Terminated` in the main thread from now on."""
+    signal.signal(signal.SIGTERM, _raise_terminated)
+
+
 def ignore_interrupts() -> None:
-    """Pool initializer: Ctrl-C reaches the parent, which stops the pool; workers print no tracebacks."""
+    """Pool initializer: Ctrl-C reaches the parent, which stops the pool; workers print no tracebacks.
+
+    A worker also ends when its parent dies without stopping the pool (SIGKILL): on Linux the kernel
+    sends it SIGTERM (PR_SET_PDEATHSIG); the parent check after the call closes the race with a parent
+    that died first.
+    """
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    if sys.platform.startswith("linux"):
+        import ctypes
+        import multiprocessing
+
+        PR_SET_PDEATHSIG = 1
+        try:
+            ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, int(signal.SIGTERM), 0, 0, 0)
+        except (OSError, AttributeError):
+            return
+        parent = multiprocessing.parent_process()
+        if parent is not None and os.getppid() != parent.pid:
+            os._exit(1)
