@@ -283,10 +283,9 @@ def _look_grid(name):
             region = np.argwhere(heights >= (level + 0.5) * edge * 1000.0)
             if not len(region):
                 return False
-            want = (side * edge * cam.px_per_m) ** 2
             near = region[np.hypot(*(np.array(cam.to_table(region[:, 0], region[:, 1])) -
                                      np.array(xy(zone))[:, None])) <= (side * edge + _TOL)]
-            if abs(len(near) - want) > 0.3 * want:
+            if abs(len(near) ** 0.5 / cam.px_per_m - side * edge) > _TOL:  # each side within the tolerance
                 return False
             cx, cy = cam.to_table(near[:, 0].mean(), near[:, 1].mean())
             if math.dist((cx, cy), xy(zone)) > _TOL:
@@ -300,7 +299,9 @@ def _ring_ok(blocks, centre, colours) -> bool:
     if len(blocks) < 3 or any(b.get("level", 0) != 0 for b in blocks):
         return False
     radii = [math.dist(xy(b), centre) for b in blocks]
-    if max(radii) - min(radii) > 2 * _TOL or min(radii) < edge:
+    # n blocks on a ring do not overlap only from a radius of edge / (2 sin(pi / n)); two estimates, each off by
+    # up to the tolerance, differ by up to twice it
+    if max(radii) - min(radii) > 2 * _TOL or min(radii) < edge / (2 * math.sin(math.pi / len(blocks))) - _TOL:
         return False
     ring = sorted(blocks, key=lambda b: math.atan2(b["position"][1] - centre[1], b["position"][0] - centre[0]))
     angles = [math.atan2(b["position"][1] - centre[1], b["position"][0] - centre[0]) for b in ring]
@@ -352,7 +353,8 @@ def _look_fixtures(slots, after, blocks):
     edge = _edge()
     for fx in of(after, "fixture"):
         ox, oy = xy(fx)
-        held = [b for b in blocks if b.get("level", 0) == 0 and math.dist(xy(b), (ox, oy)) <= 2 * edge]
+        reach = fx.get("extent", 0.0) + _TOL  # inside the wall's own outline, as the picture shows it
+        held = [b for b in blocks if b.get("level", 0) == 0 and math.dist(xy(b), (ox, oy)) <= reach]
         if len(held) < 3 or len({b["color"] for b in held[:3]}) < 3:
             return False
     return bool(of(after, "fixture"))

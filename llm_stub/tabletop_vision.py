@@ -48,6 +48,12 @@ PRIOR_EDGE = 0.04  # m: what the stub expects a small tabletop block to measure 
 RAISED_MM = 3  # a surface this far above the table is an object, not paint
 DARK = 55  # outline pixels: too dark to carry an object's colour
 PAINT = 80  # a flat pixel this far (sum of channel differences) from the table's colour is paint, not shadow
+# Shape rules, from the images' own geometry and checked on the seen tasks' scenes only (A-J, seeds 0-2,
+# before and after the oracle; docs/llm-stub.md, tabletop card, "What the perception was calibrated on"):
+DISC_SPAN = 0.6  # a disc's farthest pixel is 0.56 sqrt(area) from its centre, a square's 0.71 (A-J: <= 0.57 / >= 0.60)
+SEVERAL_SPAN = (0.5 ** 0.5 + 1.25 ** 0.5 / 2 ** 0.5) / 2  # midway between one square (0.71) and two side by side (0.79)
+SEVERAL_EDGE = (1.5 + 2.0) / 2  # in small-block edges: midway between a big block (1.5 on A-J) and 2 x 2 small ones
+SOLID_FILL = 0.4  # any square or disc fills >= half its bounding box (A-J: >= 0.49); below this: a fixture's wall
 
 
 # ---- PNG decoding (the image parts of the request) ------------------------------------------------------
@@ -240,7 +246,7 @@ def shape_of(pixels: np.ndarray, camera: Camera) -> dict:
     yaw = yaw - np.pi / 2 if yaw > np.pi / 4 else yaw
     bbox = (rows.max() - rows.min() + 1) * (cols.max() - cols.min() + 1)
     return {"x": x, "y": y, "area": area, "span": span, "yaw": yaw, "fill": area / bbox,
-            "edge": area ** 0.5 / camera.px_per_m}
+            "edge": area ** 0.5 / camera.px_per_m, "extent": float(far[i]) / camera.px_per_m}
 
 
 def perceive(rgb: np.ndarray, depth: np.ndarray, camera: Camera, names: list[str],
@@ -267,7 +273,7 @@ def perceive(rgb: np.ndarray, depth: np.ndarray, camera: Camera, names: list[str
         textured = len(lit) > 0 and bare.mean() > 0.25  # a cover's weave shows the table through it
         blobs.append((group, lit[~bare] if len(lit) else lit, shape, h, textured))
     # a typical block edge: the smallest square-looking blob that stands about its own edge tall
-    squares = sorted(s["edge"] for _, _, s, h, t in blobs if not t and s["span"] >= 0.6 and s["fill"] > 0.45
+    squares = sorted(s["edge"] for _, _, s, h, t in blobs if not t and s["span"] >= DISC_SPAN and s["fill"] > 0.45
                      and 0.6 < (h / 1000.0) / s["edge"] < 1.6)
     squares = [e for e in squares if 0.6 * PRIOR_EDGE <= e <= 1.7 * PRIOR_EDGE]  # one block, small or big
     edge = squares[(len(squares) - 1) // 4] if squares else 0.0  # the smaller blocks' edge (a lower quartile)
@@ -291,11 +297,12 @@ def perceive(rgb: np.ndarray, depth: np.ndarray, camera: Camera, names: list[str
 
 def _objects_of_blob(group, lit, shape, h, rgb, camera, edge, colours_of) -> list[dict]:
     height = h / 1000.0
-    if shape["fill"] < 0.35 and shape["area"] > 30:
+    if shape["fill"] < SOLID_FILL:
         return [_record("fixture", colour_name(_mean(rgb, lit), colours_of(("fixture",))), shape, height, 0)]
-    round_ = shape["span"] < 0.6 or height < 0.6 * shape["edge"]  # a disc, or a wide low rim (a bowl)
+    round_ = shape["span"] < DISC_SPAN or height < 0.6 * shape["edge"]  # a disc, or a wide low rim (a bowl)
     if round_:
-        kind = "bowl" if shape["edge"] > 0.07 else "ball"
+        diameter = shape["edge"] * 2 / np.pi ** 0.5
+        kind = "ball" if height >= diameter / 2 else "bowl"  # a sphere stands as tall as it is wide, a bowl is low
         return [_record(kind, colour_name(_mean(rgb, lit), colours_of((kind,))), shape, height, 0)]
     # blocks: split by colour first, then a blob of several blocks' area into that many blocks
     out = []
@@ -304,11 +311,12 @@ def _objects_of_blob(group, lit, shape, h, rgb, camera, edge, colours_of) -> lis
     labels = colour_names(rgb[lit[:, 0], lit[:, 1]], block_colours)
     counts = {c: labels.count(c) for c in set(labels)}
     unit = (edge * camera.px_per_m) ** 2 if edge else shape["area"]
-    kept = sorted(c for c, n in counts.items() if n >= 0.3 * unit) or sorted(counts, key=lambda c: -counts[c])[:1]
+    # a colour covering half a block's area is a block of its own (touching blocks are seen whole)
+    kept = sorted(c for c, n in counts.items() if n >= 0.5 * unit) or sorted(counts, key=lambda c: -counts[c])[:1]
     for colour in kept:
         pixels = lit[np.array([lab == colour for lab in labels])] if len(kept) > 1 else group
         piece_all = shape_of(pixels, camera)
-        several = edge and (piece_all["edge"] > 1.7 * edge or piece_all["span"] > 0.78)  # not one square
+        several = edge and (piece_all["edge"] > SEVERAL_EDGE * edge or piece_all["span"] > SEVERAL_SPAN)
         n = max(1, int(round(len(pixels) / unit))) if several else 1
         for piece in (kmeans(pixels, n) if n > 1 else [pixels]):
             piece_shape = shape_of(piece, camera)
@@ -329,7 +337,7 @@ def _record(kind: str, colour: str, shape: dict, top: float, level: int) -> dict
     return {"kind": kind, "color": colour, "size": round(float(shape["edge"]), 4),
             "position": [round(float(shape["x"]), 4), round(float(shape["y"]), 4),
                          round(max(0.0, top - float(shape["edge"]) / 2), 4)],
-            "yaw": round(float(shape["yaw"]), 4), "level": level, "rests_on": [], "top": round(top, 4),
+            "yaw": round(float(shape["yaw"]), 4), "extent": round(shape.get("extent", 0.0), 4), "level": level, "rests_on": [], "top": round(top, 4),
             "inferred": False, "name": "", "size_name": "", "diameter": round(float(size), 4)}
 
 

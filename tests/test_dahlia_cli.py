@@ -126,3 +126,16 @@ def test_a_dead_planner_llm_is_an_error_exit_not_a_failed_task():
     lines = proc.stderr.strip().splitlines()
     assert proc.returncode == 2 and len(lines) == 1 and lines[0].startswith("lhref: error: ")
     assert "127.0.0.1:9" in lines[0] and proc.stdout == ""  # no episode is printed as if it were a result
+
+def test_the_reporter_always_gets_the_camera_images_so_there_is_no_images_flag(tmp_path, capsys):
+    """The perceiving reporter's only view is the images: every run attaches them (a text-only server is what
+    --llm-text-only is for), and the flag that once switched them on is gone rather than silently ignored."""
+    record = tmp_path / "calls.jsonl"
+    run_json(capsys, "dahlia", "--task", "A", "--seed", "0", "--record", str(record), "--json")
+    reports = [json.loads(line) for line in record.read_text(encoding="utf-8").splitlines()]
+    reports = [r for r in reports if r["request"]["purpose"] == "report"]
+    assert reports and all(len([i for m in r["request"]["messages"] for i in m.get("images", ())]) == 4
+                           for r in reports)  # before / after, RGB and depth
+    proc = lhref("dahlia", "--task", "A", "--images")
+    assert proc.returncode == 2 and "unrecognized arguments: --images" in proc.stderr
+    assert "--images" not in lhref("dahlia", "--help").stdout

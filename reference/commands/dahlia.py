@@ -47,7 +47,6 @@ def register(subparsers) -> None:
     _add_llm_flags(run)
     run.add_argument("--render", metavar="DIR", help="write before/after PNGs of every episode into DIR, built aside "
                                                    "and moved in when the run ends (default: none)")
-    run.add_argument("--images", action="store_true", help="attach the PNGs to the reporter request (for a VLM)")
     run.add_argument("--json", action="store_true", help="print one JSON object")
     run.set_defaults(handler=_dahlia)
 
@@ -86,7 +85,7 @@ def _dahlia(args) -> int:
     tabletop_env(args.task, args.seed)  # bad task / seed: one-line error before anything runs
     with contextlib.ExitStack() as stack:
         render = stack.enter_context(files.StagedDir(args.render)) if args.render else None
-        result, success, env = run_episode(args.task, args.seed, args.variant, llm, config, args.images, render)
+        result, success, env = run_episode(args.task, args.seed, args.variant, llm, config, render)
         llm.check()  # a dead server or a replay miss is an error, not a failed episode
     episodes = [{"code": e.code, "status": e.status, "error": e.error, "actions": e.actions, "feedback": e.feedback,
                  "helpers": e.helpers, "report": e.report} for e in result.episodes]

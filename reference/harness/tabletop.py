@@ -23,7 +23,7 @@ class TabletopWorld:
     names perception gives, and each snapshot as the camera's RGB and depth images (always attached: they
     are the reporter's only view of where things are). `--render DIR` also writes a labelled picture."""
 
-    def __init__(self, env, images: bool = False, render_dir: Path | None = None) -> None:
+    def __init__(self, env, render_dir: Path | None = None) -> None:
         self.env, self.render_dir, self.shots = env, render_dir, 0
 
     @property
@@ -93,10 +93,10 @@ def make_llm(spec: str, model: str | None = None, record: str | None = None,
 
 
 def run_episode(task: str, seed: int, variant: str, llm, config: dahlia.Config | None = None,
-                images: bool = False, render_dir: Path | None = None) -> tuple[dahlia.DahliaResult, bool, object]:
+                render_dir: Path | None = None) -> tuple[dahlia.DahliaResult, bool, object]:
     """One DAHLIA run on a fresh scene; returns the loop's result, ground-truth success, the env."""
     env = tabletop_env(task, seed)
-    world = TabletopWorld(env, images, render_dir)
+    world = TabletopWorld(env, render_dir)
     result = dahlia.run_dahlia(world, plan_interface(env.api), llm, dahlia.VARIANTS[variant],
                                config or dahlia.Config(seed=seed))
     return result, env.success(), env
