@@ -232,7 +232,7 @@ class ScriptedTabletopLLM:
         return LLMResponse(tuple(texts))
 
     def _answer(self, purpose: str, text: str, rng, images: tuple[str, ...] = ()) -> str:
-        kitchen = _kitchen_answer(purpose, text, rng)  # the kitchen subtasks of DAHLIA Table V (issue 9)
+        kitchen = _kitchen_answer(purpose, text, rng, images)  # the kitchen subtasks of DAHLIA Table V
         if kitchen is not None:
             return kitchen
         if purpose == "code_plan":
@@ -249,7 +249,7 @@ class ScriptedTabletopLLM:
 
 
 # ---- dispatch hook: the kitchen subtasks (DAHLIA Table V) live in llm_stub.tabletop_kitchen ----------------------
-def _kitchen_answer(purpose: str, text: str, rng) -> str | None:
+def _kitchen_answer(purpose: str, text: str, rng, images: tuple[str, ...] = ()) -> str | None:
     """A kitchen instruction gets the kitchen skills and reporter; None leaves every other request unchanged."""
     from llm_stub import tabletop_kitchen, tabletop_kitchen_reporter
     if purpose == "code_plan":
@@ -262,5 +262,5 @@ def _kitchen_answer(purpose: str, text: str, rng) -> str | None:
         found = sections(text)
         if tabletop_kitchen.read(found.get("Task Instruction", found.get("Goal", "")).strip()) is None:
             return None
-        return tabletop_kitchen_reporter.judge(found)
+        return tabletop_kitchen_reporter.judge(found, images)
     return None

@@ -10,12 +10,11 @@ import pytest
 from llm_stub import tabletop as stub
 from llm_stub import tabletop_kitchen as kitchen_stub
 from llm_stub.tabletop_kitchen import TARGETS, read, skill
-from llm_stub.tabletop_kitchen_reporter import read_view
 from reference import dahlia
 from reference.cli import main
-from reference.harness.kitchen import kitchen_env, plan_interface
+from reference.harness.kitchen import KitchenWorld, kitchen_env, plan_interface
 from reference.harness.tabletop import tabletop_env
-from reference.llm import LLMRequest, chat
+from reference.llm import LLMRequest, Message, chat
 from reference.sandbox import run_plan
 from worlds.tabletop import TASK_NAMES
 from worlds.tabletop.kitchen_tasks import KITCHEN_TASK_NAMES
@@ -117,10 +116,14 @@ def test_same_request_same_answer():
     assert stub.ScriptedTabletopLLM().complete(request).texts == stub.ScriptedTabletopLLM().complete(rebuilt).texts
 
 
-def _report(env, seed=0):
-    view = dahlia.observation_text(env.scene())
+def _report(env, seed=0, before=None, images=True):
+    """The reporter's verdict on the scene now, from the kitchen camera's images (the text holds only names)."""
+    world = KitchenWorld(env)
+    view = dahlia.observation_text(world.observe())
+    shots = (before or world.images()) + world.images()
     text = dahlia.prompts.reporter_prompt("", [], env.instruction, "", "status ok", view, view)
-    return json.loads(stub.ScriptedTabletopLLM().complete(LLMRequest(chat("r", text), "report", seed=seed)).texts[0])
+    request = LLMRequest((Message("system", "r"), Message("user", text, shots if images else ())), "report", seed=seed)
+    return json.loads(stub.ScriptedTabletopLLM().complete(request).texts[0])
 
 
 @pytest.mark.parametrize("task", KITCHEN_TASK_NAMES)
@@ -132,24 +135,53 @@ def test_reporter_rejects_the_start_and_confirms_the_oracle(task):
     assert _report(env) == {"success": True, "residuals": []}
 
 
+def test_the_reporter_sees_only_names_and_pictures():
+    """No joint reading, limit or on flag reaches the reporter's text; without images it confirms nothing."""
+    env = kitchen_env("slider_cabinet", 0)
+    view = dahlia.observation_text(KitchenWorld(env).observe())
+    assert "camera:" in view and all(word not in view for word in ('"q"', "limits", '"on"', "position"))
+    env.run_oracle()
+    assert _report(env, images=False) == {"success": False, "residuals": []}
+    import llm_stub.tabletop_kitchen_reporter as reporter
+    import llm_stub.tabletop_kitchen_vision as kitchen_vision
+    for module in (reporter, kitchen_vision):
+        source = open(module.__file__, encoding="utf-8").read()
+        assert "from worlds" not in source and "import worlds" not in source and "kitchen_tasks" not in source
+
+
+def test_a_quarter_turn_of_a_square_block_is_invisible_to_the_camera():
+    """A limit of perceiving: a block turned by 90 degrees looks as it did, so an untouched block passes."""
+    env = _first("rotate_block", lambda e: e.episode.params["degrees"] == 90)
+    assert not env.success() and _report(env)["success"]
+    env = _first("rotate_block", lambda e: e.episode.params["degrees"] == 45)
+    assert not env.success() and not _report(env)["success"]
+
+
 def test_repair_turns_the_knob_the_reporter_names_by_the_missing_angle():
+    """A knob turned too little shows which way it opens, so the reporter names the rest of the turn."""
     env = _first("top_burner", lambda e: _opens_negatively(e, f"{e.episode.params['burner']} burner knob"))
-    _run(env, _plan(env, wrong_way=True))
+    _run(env, _plan(env, small=True))  # 20 degrees of 45
     residual = _report(env)["residuals"][0]
-    assert "a further -4" in residual["target"]  # about -45 degrees still to go
+    assert "a further -2" in residual["target"]  # about -25 degrees still to go
     feedback = dahlia.render_feedback(1, "ok", None, dahlia.parse_report(json.dumps(_report(env))))
     text = _request(env, 0, feedback).messages[1].content
     answer = stub.ScriptedTabletopLLM().complete(LLMRequest(chat("p", text), "code_plan", seed=0)).texts[0]
     assert residual["object"] in answer and "rotate_obj" in answer
     _run(env, dahlia.extract_code(answer))
-    assert env.success()
+    assert env.success() and _report(env)["success"]
 
 
-def test_the_observation_lines_carry_the_joint_readings():
-    env = kitchen_env("slider_cabinet", 0)
-    records = read_view(dahlia.observation_text(env.scene()))
-    cabinet = next(r for r in records if r["kind"] == "slider cabinet")
-    assert cabinet["limits"][1] > 0 and math.isfinite(cabinet["q"])
+def test_an_untouched_knob_gets_no_amount_and_the_planner_writes_a_fresh_plan():
+    env = _first("top_burner", lambda e: _opens_negatively(e, f"{e.episode.params['burner']} burner knob"))
+    knob = f"{env.episode.params['burner']} burner knob"
+    env.kitchen.fixture(kitchen_stub._find(env.api.get_obj_names(), knob)).q = 0.0  # exactly off (scenes start near it)
+    _run(env, _plan(env, wrong_way=True))  # turned against its limit: it did not move
+    residual = _report(env)["residuals"][0]
+    assert residual["action"] == "turned" and "a further" not in residual["target"]
+    feedback = dahlia.render_feedback(1, "ok", None, dahlia.parse_report(json.dumps(_report(env))))
+    answer = stub.ScriptedTabletopLLM().complete(LLMRequest(chat("p", _request(env, 0, feedback).messages[1].content),
+                                                            "code_plan", seed=0)).texts[0]
+    assert "get_joint_limits" in answer or "direction = 1" in answer  # a whole plan, not a blind turn
 
 
 def _json(capsys, *args):

@@ -1,7 +1,7 @@
 """The kitchen subtasks (DAHLIA Table V) behind `reference.dahlia`'s Protocols.
 
-The tabletop's `TabletopWorld` adapter with the kitchen's own view (it needs only an instruction,
-the API's names, the camera view and a PNG), a `KitchenEnv`, and a plan
+The tabletop's `TabletopWorld` adapter with the kitchen's own camera (the names perception gives, RGB and
+depth images), a `KitchenEnv`, and a plan
 interface whose actions are the kitchen API's verbs. Only this ring imports `worlds/`.
 """
 
@@ -17,22 +17,19 @@ ACTIONS = frozenset({"put_first_on_second", "slide_obj", "rotate_obj", "press_ob
 
 
 class KitchenWorld(tabletop.TabletopWorld):
-    """The kitchen's reporter reads the structured records of the camera view (joint readings, flags), and the
-    picture only with ``images`` (for a VLM): the perceiving reporter covers the tabletop tasks only."""
-
-    def __init__(self, env, images: bool = False, render_dir: Path | None = None) -> None:
-        super().__init__(env, images, render_dir)
-        self.attach = images
+    """The kitchen as its reporter perceives it: the names perception gives and each snapshot as the kitchen
+    camera's RGB and depth images (`worlds.tabletop.kitchen_camera`), as on the tabletop."""
 
     def observe(self) -> dict:
-        return self.env.scene()
+        from worlds.tabletop.depth import camera_doc
+        from worlds.tabletop.kitchen_camera import KITCHEN_PX_PER_M
+        return {"camera": camera_doc(KITCHEN_PX_PER_M), "objects": [{"name": n} for n in self.env.api.get_obj_names()]}
 
     def images(self) -> tuple[str, ...]:
-        self.save_render()
-        if not self.attach:
-            return ()
         from llm_stub.openai_compat import png_data_url
-        return (png_data_url(self.env.render_png()),)
+        from worlds.tabletop.kitchen_camera import kitchen_camera_pngs
+        self.save_render()
+        return tuple(png_data_url(png) for png in kitchen_camera_pngs(self.env.kitchen))
 
 
 def plan_interface(api) -> dahlia.PlanInterface:
@@ -52,10 +49,10 @@ def kitchen_env(task: str, seed: int):
 
 
 def run_episode(task: str, seed: int, variant: str, llm, config: dahlia.Config | None = None,
-                images: bool = False, render_dir: Path | None = None):
+                render_dir: Path | None = None):
     """One DAHLIA run on a fresh kitchen scene; returns the loop's result, ground-truth success, the env."""
     env = kitchen_env(task, seed)
-    result = dahlia.run_dahlia(KitchenWorld(env, images, render_dir), plan_interface(env.api), llm,
+    result = dahlia.run_dahlia(KitchenWorld(env, render_dir), plan_interface(env.api), llm,
                                dahlia.VARIANTS[variant],
                                config or dahlia.Config(seed=seed))
     return result, env.success(), env
