@@ -234,14 +234,14 @@ class Graph:
         slow path must look at (it then names the field)."""
         out, nodes, known = self.out, self.node_ids, _KNOWN_RELATIONS
         runs = self._runs  # relation -> ([from_id, ...], [its target list, ...])
-        last_from = last_relation = append = None
-        exact_int = int
+        last_from = last_relation = targets = None
+        exact_int = int  # a local: `type(f) is exact_int` is the cheapest exact-type test
         try:
             for edge in edges:
                 f = edge["from_id"]
                 r = edge["relation_type"]
                 if f == last_from and r == last_relation and type(f) is exact_int:
-                    append(edge["to_id"])
+                    targets.append(edge["to_id"])  # `list.append` by name: CPython's specialised call
                     continue
                 if type(f) is not exact_int or f not in nodes or r not in known:
                     return False
@@ -255,9 +255,8 @@ class Graph:
                     else:
                         found[0].append(f)
                         found[1].append(targets)
-                append = targets.append
                 last_from, last_relation = f, r
-                append(edge["to_id"])
+                targets.append(edge["to_id"])
         except (KeyError, TypeError):  # not a dict, a missing key, an unhashable name
             return False
         if not set(map(type, chain.from_iterable(out.values()))) <= _ONLY_INT:
