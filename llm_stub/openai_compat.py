@@ -57,6 +57,8 @@ LIMITS: dict[str, tuple[int, tuple[str, ...]]] = {
     "parse_position": (64, ("\n\n",)),
     "parse_completion": (128, ()),
     "parse_function": (400, ()),
+    "goal_conditions": (256, ()),
+    "object_locations": (256, ()),
 }
 DEFAULT_LIMIT = (256, ())  # a purpose not in the table
 

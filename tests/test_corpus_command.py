@@ -38,3 +38,18 @@ def test_collect_then_resume_gives_the_same_corpus_and_rates_reports_it(tmp_path
 def test_collect_needs_a_model():
     status, _, err = _run(["corpus", "collect", str(DEMO), "--out", "/dev/null"])
     assert status == 2 and "needs a model" in err
+
+
+def test_collect_with_format_examples_sends_and_records_each_request_with_its_example(tmp_path):
+    from llm_stub.recorded import record_line
+    from reference.harness.format_examples import with_format_example
+
+    records = load_records(DEMO)
+    answers = tmp_path / "answers.jsonl"  # the changed requests, answered as the originals were
+    answers.write_text("".join(record_line(with_format_example(q), a) + "\n" for q, a in records))
+    out = tmp_path / "variant.jsonl"
+    status, _, err = _run(["corpus", "collect", str(DEMO), "--per-purpose", "2", "--format-examples",
+                           "--out", str(out), "--llm", f"replay:{answers}"])
+    assert status == 0, err
+    expected = [with_format_example(r) for r in pick_requests(records, 2)]
+    assert [q for q, _ in load_records(out)] == expected

@@ -44,3 +44,20 @@ def test_every_parser_survives_hostile_text():
         for text in hostile:
             v = verdict(purpose, text)
             assert v.ok or v.reason, (purpose, text[:20])
+
+
+def test_every_format_example_is_in_its_purposes_grammar_and_changes_only_the_last_user_message():
+    from reference.harness.format_examples import EXAMPLES, example_text, with_format_example
+    from reference.llm import LLMRequest, Message
+
+    for purpose, (_, answer) in EXAMPLES.items():
+        assert verdict(purpose, answer).ok, purpose
+        assert verdict(purpose, answer).rejected_lines == 0, purpose
+        request = LLMRequest((Message("system", "S"), Message("user", "U\n")), purpose, 3, 0.7, 5)
+        changed = with_format_example(request)
+        assert changed.messages[0] == request.messages[0]
+        assert changed.messages[1].content == "U\n" + example_text(purpose)
+        assert (changed.purpose, changed.n, changed.temperature, changed.seed) == (purpose, 3, 0.7, 5)
+        assert changed.key() != request.key()
+    with pytest.raises(KeyError):
+        with_format_example(LLMRequest((Message("user", "U"),), "code_plan"))

@@ -4,7 +4,9 @@
 alternatives, action lines, futures, CoT and ProgPrompt plans, DAHLIA code plans, reports, LMPs),
 picks up to ``--per-purpose`` distinct requests of each purpose (those with the smallest keys: a
 fixed, content-addressed choice), asks ``--llm`` for them with ``--concurrency`` in flight, and
-writes the answers as a recording in that fixed order. ``rates`` reads such a recording and prints
+writes the answers as a recording in that fixed order; with ``--format-examples`` each request
+first gains a worked example answer in its purpose's format (`reference.harness.format_examples`),
+a variant recorded as sent. ``rates`` reads such a recording and prints
 the parse rate of each purpose (`reference.harness.parse_audit`) and, with ``--log``, every answer
 that did not parse with the reason.
 """
@@ -31,6 +33,9 @@ def register(sub) -> None:
     collect.add_argument("--concurrency", type=int, default=1, help="requests in flight (default 1)")
     collect.add_argument("--purposes", metavar="LIST", help="comma-separated purposes to ask (default: all)")
     collect.add_argument("--out", type=Path, required=True, help="the corpus file to write (JSON Lines)")
+    collect.add_argument("--format-examples", action="store_true",
+                         help="append a worked example answer in the purpose's format to each request (household "
+                              "purposes only; reference.harness.format_examples) and record the changed requests")
     collect.add_argument("--resume", action="store_true",
                          help="keep the requests --out already answers and append the others")
     add_llm_arguments(collect)
@@ -73,6 +78,10 @@ def _collect(args) -> int:
     if args.purposes:
         wanted = set(args.purposes.split(","))
         requests = [r for r in requests if r.purpose in wanted]
+    if args.format_examples:
+        from reference.harness.format_examples import EXAMPLES, with_format_example
+
+        requests = [with_format_example(r) for r in requests if r.purpose in EXAMPLES]
     if args.resume and args.out.exists():
         done = {request.key() for request, _ in _load([args.out])}
         requests = [r for r in requests if r.key() not in done]

@@ -13,6 +13,8 @@ function, not a copy) and says whether the caller got a usable value from it:
 | code_plan, parse_function | `extract_code` + `ast.parse` | code that compiles (and, for parse_function, defines a function) |
 | parse_obj_name, parse_position | `extract_code` + `ast.literal_eval` | a Python literal |
 | parse_completion, report | `parse_report` | a report that fits the schema |
+| goal_conditions | `parse_conditions` | at least one condition |
+| object_locations | `parse_belief` | at least one weighted place or an ``opens:`` line |
 
 Rejected lines are counted too (the line-level figure the algorithms report as ``rejected_lines``).
 An answer of an unknown purpose is "unknown", never a crash.
@@ -23,6 +25,7 @@ from __future__ import annotations
 import ast
 from dataclasses import dataclass, field
 
+from reference.baselines.belief import parse_belief, parse_conditions
 from reference.dahlia import extract_code
 from reference.dahlia_report import ReportError, parse_report
 from reference.parsing import parse_action, parse_alternatives, parse_future, parse_plan, parse_script_plan
@@ -69,6 +72,17 @@ def _script(text):
     return ok, "" if ok else f"no action step ({bad} unparseable line(s))", bad
 
 
+def _conditions(text):
+    ok = bool(parse_conditions(text))
+    return ok, "" if ok else "no goal condition", 0
+
+
+def _belief(text):
+    belief = parse_belief(text)
+    ok = bool(belief.places or belief.opens)
+    return ok, "" if ok else "no weighted place", 0
+
+
 def _code(text, must_define=False):
     code = extract_code(text)
     if not code.strip():
@@ -104,6 +118,7 @@ PARSERS = {
     "code_plan": _code, "parse_function": lambda t: _code(t, must_define=True),
     "parse_obj_name": _literal, "parse_position": _literal,
     "parse_completion": _report, "report": _report,
+    "goal_conditions": _conditions, "object_locations": _belief,
 }
 
 
