@@ -7,15 +7,20 @@ however odd, makes a parser raise.
 """
 
 import json
+import sys
+from collections import Counter
 from pathlib import Path
 
 import pytest
 
 from llm_stub.recorded import load_records
 from reference.harness.parse_audit import PARSERS, audit, verdict
+from reference.llm import LLMRequest, Message
 
 CORPUS = Path(__file__).parent / "corpus"
 FILES = sorted(CORPUS.glob("*.jsonl"))
+sys.path.insert(0, str(CORPUS))
+import reader  # noqa: E402  (tests/corpus/reader.py: the reader's label, apart from the parsers)
 
 
 def measured() -> dict:
@@ -37,6 +42,32 @@ def test_parse_rates_are_what_the_docs_report(path):
     assert len(log) == sum(r.answers - r.parsed for r in rates.values())
 
 
+def test_the_reader_labels_kept_beside_the_corpus_are_what_its_rules_give():
+    kept = json.loads(reader.LABELS.read_text(encoding="utf-8"))
+    assert kept == reader.labels(FILES)
+    assert {row["file"] for row in kept} == {path.name for path in FILES}
+
+
+def test_every_answer_a_reader_accepts_parses():
+    rows = json.loads(reader.LABELS.read_text(encoding="utf-8"))
+    texts = {(path.name, call): response.texts for path in FILES
+             for call, (_, response) in enumerate(load_records(path), start=1)}
+    counts: dict[tuple, Counter] = {}
+    refused = []
+    for row in rows:
+        text = texts[(row["file"], row["call"])][row["sample"]]
+        ok = verdict(row["purpose"], text).ok
+        variant = "format-examples" if "format-examples" in row["file"] else "plain"
+        counts.setdefault((variant, row["purpose"]), Counter()).update(
+            answers=1, reader_valid=row["reader_valid"], parsed=ok, both=row["reader_valid"] and ok)
+        if row["reader_valid"] and not ok:
+            refused.append((row["file"], row["call"], row["sample"], row["rule"], text[:120]))
+    print(f"\n{'variant':16s} {'purpose':17s} reader-valid parsed answers")
+    for (variant, purpose), c in sorted(counts.items()):
+        print(f"{variant:16s} {purpose:17s} {c['reader_valid']:12d} {c['parsed']:6d} {c['answers']:7d}")
+    assert not refused, refused
+
+
 def test_every_parser_survives_hostile_text():
     hostile = ["", "\x00\x01", "\ufffd" * 1000, "(" * 5000, "[" * 5000 + "]", "```python\n" + "(" * 3000 + "\n```",
                "{" * 2000, '{"success": true, "residuals": [' * 500, "1e999999", "9" * 5000, "\n" * 10000]
@@ -44,6 +75,9 @@ def test_every_parser_survives_hostile_text():
         for text in hostile:
             v = verdict(purpose, text)
             assert v.ok or v.reason, (purpose, text[:20])
+            request = LLMRequest((Message("user", text),), purpose)
+            valid, rule = reader.label(request, text)
+            assert isinstance(valid, bool) and rule, (purpose, text[:20])
 
 
 def test_every_format_example_is_in_its_purposes_grammar_and_changes_only_the_last_user_message():
