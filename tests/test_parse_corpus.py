@@ -95,3 +95,61 @@ def test_every_format_example_is_in_its_purposes_grammar_and_changes_only_the_la
         assert changed.key() != request.key()
     with pytest.raises(KeyError):
         with_format_example(LLMRequest((Message("user", "U"),), "code_plan"))
+
+
+def test_format_examples_measured_on_the_same_requests_both_ways():
+    """The household requests asked with and without a format example: reader-valid and parsed, paired."""
+    from reference.harness.format_examples import with_format_example
+
+    rows = json.loads(reader.LABELS.read_text(encoding="utf-8"))
+    label = {(row["key"], row["sample"]): row["reader_valid"] for row in rows}
+    variants = [p for p in FILES if p.name.endswith("-household-format-examples.jsonl")]
+    if not variants:
+        pytest.skip("no format-examples corpus")
+    plain = {with_format_example(q).key(): (q, a) for q, a in load_records(CORPUS / variants[0].name.replace(
+        "-format-examples", "")) if q.purpose in reader.RULES}
+    table: dict[str, Counter] = {}
+    for request, response in load_records(variants[0]):
+        original = plain.get(request.key())
+        assert original is not None, "every variant request has its plain request in the household corpus"
+        q, a = original
+        assert len(a.texts) == len(response.texts) == q.n
+        c = table.setdefault(request.purpose, Counter())
+        for sample, (without, with_) in enumerate(zip(a.texts, response.texts)):
+            c.update(answers=1, parsed_without=verdict(q.purpose, without).ok, parsed_with=verdict(q.purpose, with_).ok,
+                     valid_without=label[(q.key(), sample)], valid_with=label[(request.key(), sample)])
+    print(f"\n{'purpose':17s} answers  parsed without/with  reader-valid without/with")
+    for purpose, c in sorted(table.items()):
+        print(f"{purpose:17s} {c['answers']:7d}  {c['parsed_without']:7d} {c['parsed_with']:5d}"
+              f"          {c['valid_without']:7d} {c['valid_with']:5d}")
+    assert table
+
+
+@pytest.mark.parametrize("purpose, text, valid", [
+    ("plan", "Here is the plan:\n1. **Navigate(kitchen)**\n2. Acquire(plate, fridge).", True),
+    ("plan", "Navigate(place)\nAcquire(object, location)", False),  # the subtask list copied
+    ("plan", "Navigate(kitchen)\nRemove(plate)", False),
+    ("plan", "Go to the kitchen and take the plate.", False),
+    ("alternatives", "Acquire(plate, kitchen_table)\nPlace(plate, sink)\n\nAcquire(plate, dishwasher)", True),
+    ("alternatives", "Acquire(plate, fridge)\nPlace(plate, sink)", False),  # the same place again
+    ("propose_actions", "I will walk there.\n[Walk] <kitchen> (2)", True),
+    ("propose_actions", "[Walk] <kitchen> (2) [Walk] <fridge> (10)", False),
+    ("propose_actions", "[Walk] [kitchen] (2)", False),
+    ("future", "DONE", True),
+    ("future", "- [Open] <fridge> (10)\n- [Grab] <plate> (12)", True),
+    ("future", "You should open the fridge.", False),
+    ("cot_plan", "The plate is in the fridge.\nPlan:\n[Walk] <fridge> (10)\nCONTINUE\nThat is all.", True),
+    ("cot_plan", "Plan:\n[Walk] <fridge> (10)\nthen open it\n[Open] <fridge> (10)", False),
+    ("program", "# plate\n[Walk] <fridge> (10)\nassert close to <fridge> (10) else: [Walk] <fridge> (10)", True),
+    ("goal_conditions", "INSIDE(plate, sink)\nSTATE(tv, ON)", True),
+    ("goal_conditions", "INSIDE(plate)", False),
+    ("object_locations", "plate: inside kitchen_cabinet 50, on kitchen_table 15\nopens: kitchen_cabinet", True),
+    ("object_locations", "opens: fridge", False),
+    ("report", 'The result:\n```json\n{"success": false, "residuals": []}\n```', True),
+    ("report", '{"success": "no"}', False),
+    ("parse_position", "```python\n[0.1, -0.2, 0.3, 0.0]\n```", True),
+    ("parse_position", "[]", False),
+])
+def test_the_readers_rules_read_as_a_person_would(purpose, text, valid):
+    context = "Subtask: Acquire(plate, fridge)\nobjects = ['plate']"
+    assert reader.label(LLMRequest((Message("user", context),), purpose), text)[0] is valid
