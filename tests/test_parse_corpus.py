@@ -153,3 +153,20 @@ def test_format_examples_measured_on_the_same_requests_both_ways():
 def test_the_readers_rules_read_as_a_person_would(purpose, text, valid):
     context = "Subtask: Acquire(plate, fridge)\nobjects = ['plate']"
     assert reader.label(LLMRequest((Message("user", context),), purpose), text)[0] is valid
+
+
+@pytest.mark.parametrize("name", ["demo.jsonl", "tta-base-hard-0003.jsonl", "table3-one-seed.jsonl"])
+def test_on_the_scripted_llms_recordings_the_reader_and_the_parsers_agree(name):
+    """The scripted LLM writes the grammar except for its modelled slips: there the reader rejects and the parsers
+    may still find a usable value (a prose line inside a plan), never the other way round."""
+    from reference.commands.fixtures import RECORDED
+
+    agree = answers = 0
+    for request, response in load_records(RECORDED / name):
+        for text in response.texts:
+            valid, _ = reader.label(request, text)
+            ok = verdict(request.purpose, text).ok
+            assert ok or not valid, (request.purpose, text[:200])
+            agree += valid == ok
+            answers += 1
+    assert agree >= 0.95 * answers

@@ -185,7 +185,8 @@ def compiles(code: str):
 
 
 def documented_names(request) -> set[str]:
-    return set(re.findall(r"^(\w+)\(", user_text(request), re.MULTILINE))
+    """The API's method names: the prompt's signature lines ``name(args) -> type`` (not the examples' calls)."""
+    return set(re.findall(r"^(\w+)\([^()\n]*\)\s*->", user_text(request), re.MULTILINE))
 
 
 def code_plan(request, text):
