@@ -51,8 +51,34 @@ def lines(text: str) -> list[str]:
     return [clean(line) for line in text.splitlines()]
 
 
+# `lhref corpus collect --format-examples` appends its example after this phrase (reference/harness/format_examples.py)
+EXAMPLE_INTRO = "\nFor example, for a different task ("
+
+
 def user_text(request) -> str:
-    return "\n".join(m.content for m in request.messages if m.role == "user")
+    """The request as asked, without an appended format example."""
+    return "\n".join(m.content for m in request.messages if m.role == "user").split(EXAMPLE_INTRO)[0]
+
+
+def example_lines(request) -> set[str]:
+    """The lines of the format example's answer appended to the request, if any."""
+    text = "\n".join(m.content for m in request.messages if m.role == "user")
+    if EXAMPLE_INTRO not in text:
+        return set()
+    return {line for line in lines(text.split(EXAMPLE_INTRO, 1)[1].split("\n", 1)[1]) if line}
+
+
+def copies_example(request, answer_lines) -> bool:
+    """Every line the rule read is a line of the format example: the example copied, not an answer."""
+    shown = example_lines(request)
+    return bool(shown) and bool(answer_lines) and all(line in shown for line in answer_lines)
+
+
+def unknown_objects(request, action_lines) -> list[str]:
+    """``<class> (id)`` arguments the request never shows as ``class (id)``: ids the answer invented."""
+    text = user_text(request)
+    found = re.findall(rf"<({NAME})>\s*\((\d+(?:\.\d+)?)\)", "\n".join(action_lines))
+    return [f"{c} ({i})" for c, i in found if f"{c} ({i})" not in text]
 
 
 # ---- household ------------------------------------------------------------------------------
@@ -77,6 +103,8 @@ def plan(request, text):
         return False, "plan: no subtask call"
     if not all(valid_subtask(n, a) for n, a in calls):
         return False, "plan: a call that is not a listed subtask with its arguments"
+    if copies_example(request, [line for line in lines(text) if _CALL.match(line)]):
+        return False, "copy: the format example's lines"
     return True, "plan: every subtask call is a listed subtask with names as arguments"
 
 
@@ -94,6 +122,8 @@ def alternatives(request, text):
         if not calls or not all(valid_subtask(n, a) for n, a in calls):
             continue
         name, args = calls[0]
+        if copies_example(request, [line for line in block if _CALL.match(line)]):
+            continue
         if asked is None or (name == "Acquire" and args[0] == asked.group(1) and args[1] != asked.group(2)):
             return True, "alternatives: a block of listed subtasks led by Acquire of the object elsewhere"
     return False, "alternatives: no block of listed subtasks led by Acquire of the object at another place"
@@ -109,6 +139,10 @@ def propose_actions(request, text):
         return False, "action: no bracketed action"
     if not _ACTION_LINE.match(found[0]):
         return False, "action: the first action is not one [Verb] <class> (id) line"
+    if copies_example(request, found[:1]):
+        return False, "copy: the format example's lines"
+    if unknown_objects(request, found[:1]):
+        return False, "action: an object id the request does not show"
     return True, "action: the first action is one [Verb] <class> (id) line"
 
 
@@ -121,6 +155,8 @@ def future(request, text):
         return False, "future: neither actions nor DONE"
     if not all(_ACTION_LINE.match(line) for line in found):
         return False, "future: an action line that is not one [Verb] <class> (id)"
+    if copies_example(request, found):
+        return False, "copy: the format example's lines"
     return True, "future: one [Verb] <class> (id) per action line"
 
 
@@ -145,6 +181,11 @@ def script(request, text, program: bool):
     last = max(i for i, k in enumerate(kinds) if k in ("action", "continue", "assert"))
     if "prose" in kinds[:last]:
         return False, "script: prose between the plan's lines"
+    plan_lines = [line for line, kind in zip(part, kinds) if kind in ("action", "assert")]
+    if copies_example(request, [line for line, kind in zip(part, kinds) if kind != "prose"]):
+        return False, "copy: the format example's lines"
+    if unknown_objects(request, plan_lines):
+        return False, "script: an object id the request does not show"
     return True, "script: the plan's lines are actions, comments, assertions, CONTINUE"
 
 
@@ -154,19 +195,28 @@ def goal_conditions(request, text):
         return False, "conditions: no condition"
     if not all(_CONDITION.match(line) for line in read):
         return False, "conditions: a call that is not INSIDE/ON(a, b) or STATE(a, ON|OFF)"
+    if any(w.lower() in PLACEHOLDERS for line in read for w in re.findall(r"\w+", line.split("(", 1)[1])):
+        return False, "conditions: a placeholder of the prompt's format as an argument"
+    if copies_example(request, read):
+        return False, "copy: the format example's lines"
     return True, "conditions: INSIDE/ON/STATE lines"
 
 
 def object_locations(request, text):
-    good = 0
+    unseen = re.search(r"^Not seen yet: (.*)$", user_text(request), re.MULTILINE)
+    asked = {w.strip() for w in unseen.group(1).split(",")} if unseen else None
+    good = []
     for line in lines(text):
         m = _BELIEF_LINE.match(line)
         if not m or m.group(1).lower() == "opens":
             continue
-        if all(_CHOICE.match(part.strip()) for part in m.group(2).split(",")):
-            good += 1
+        if all(_CHOICE.match(part.strip()) for part in m.group(2).split(",")) and \
+                (asked is None or m.group(1) in asked):
+            good.append(line)
     if not good:
-        return False, "locations: no 'thing: inside|on|in place weight' line"
+        return False, "locations: no 'thing: inside|on|in place weight' line for a thing not seen yet"
+    if copies_example(request, good):
+        return False, "copy: the format example's lines"
     return True, "locations: 'thing: inside|on|in place weight' lines"
 
 
