@@ -171,8 +171,12 @@ def first_text(response) -> str:
 
 
 def extract_code(text: str) -> str:
-    """The plan in an LLM answer: the ```python fenced blocks if any, else the whole text."""
-    blocks = re.findall(r"```(?:python|py)?[ \t]*\n(.*?)```", text, flags=re.S)
+    """The plan in an LLM answer: the ```python fenced blocks if any, else the whole text.
+
+    A block whose closing fence never comes runs to the end of the answer: an answer cut at its token
+    cap inside the block still holds the code written so far (docs/porting.md, "Code answers").
+    """
+    blocks = re.findall(r"```(?:python|py)?[ \t]*\n(.*?)(?:```|\Z)", text, flags=re.S)
     return ("\n".join(blocks) if blocks else text).strip("\n") + "\n" if (blocks or text.strip()) else ""
 
 

@@ -311,3 +311,12 @@ def test_the_stub_imports_no_live_world_and_no_algorithm():
         imported |= {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
         assert not {m for m in imported if m.startswith(("worlds", "reference.dahlia", "reference.commands",
                                                           "reference.sandbox"))}, path.name
+
+
+def test_an_unclosed_fence_runs_to_the_end_of_the_answer():
+    # an answer cut at its token cap inside the block (docs/spec-notes.md R5)
+    assert dahlia.extract_code('Plan:\n```python\nput_first_on_second("red block", "bowl")\nput_fi') == \
+        'put_first_on_second("red block", "bowl")\nput_fi\n'
+    assert dahlia.extract_code("```python\na = 1\n```\ntext\n```py\nb = 2\n") == "a = 1\n\nb = 2\n"
+    assert dahlia.extract_code("```python\na = 1\n```\nno more code") == "a = 1\n"
+    assert dahlia.extract_code("just code()\n") == "just code()\n" and dahlia.extract_code("  \n") == ""

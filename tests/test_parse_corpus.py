@@ -48,12 +48,6 @@ def test_the_reader_labels_kept_beside_the_corpus_are_what_its_rules_give():
     assert {row["file"] for row in kept} == {path.name for path in FILES}
 
 
-def unclosed_fence(purpose: str, text: str) -> bool:
-    """The one known grammar gap (docs/benchmarks.md): a code answer whose opening fence never closes, the answer
-    cut at max_tokens. A reader reads the code up to the cut; `extract_code` wants the closing fence."""
-    return purpose in ("code_plan", "parse_function") and text.count("```") == 1
-
-
 def test_every_answer_a_reader_accepts_parses():
     rows = json.loads(reader.LABELS.read_text(encoding="utf-8"))
     texts = {(path.name, call): response.texts for path in FILES
@@ -65,12 +59,12 @@ def test_every_answer_a_reader_accepts_parses():
         ok = verdict(row["purpose"], text).ok
         variant = "format-examples" if "format-examples" in row["file"] else "plain"
         counts.setdefault((variant, row["purpose"]), Counter()).update(
-            answers=1, reader_valid=row["reader_valid"], parsed=ok, gap=row["reader_valid"] and not ok)
-        if row["reader_valid"] and not ok and not unclosed_fence(row["purpose"], text):
+            answers=1, reader_valid=row["reader_valid"], parsed=ok)
+        if row["reader_valid"] and not ok:
             refused.append((row["file"], row["call"], row["sample"], row["rule"], text[:120]))
-    print(f"\n{'variant':16s} {'purpose':17s} reader-valid parsed answers  reader-valid, unclosed fence")
+    print(f"\n{'variant':16s} {'purpose':17s} reader-valid parsed answers")
     for (variant, purpose), c in sorted(counts.items()):
-        print(f"{variant:16s} {purpose:17s} {c['reader_valid']:12d} {c['parsed']:6d} {c['answers']:7d}  {c['gap']:6d}")
+        print(f"{variant:16s} {purpose:17s} {c['reader_valid']:12d} {c['parsed']:6d} {c['answers']:7d}")
     assert not refused, refused
 
 
