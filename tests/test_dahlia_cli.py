@@ -139,3 +139,12 @@ def test_the_reporter_always_gets_the_camera_images_so_there_is_no_images_flag(t
     proc = lhref("dahlia", "--task", "A", "--images")
     assert proc.returncode == 2 and "unrecognized arguments: --images" in proc.stderr
     assert "--images" not in lhref("dahlia", "--help").stdout
+
+
+def test_the_sweep_runs_and_its_calibrated_point_is_table_iii(capsys):
+    data = run_json(capsys, "bench", "dahlia-sweep", "--table", "table3", "--seeds", "1", "--values", "0,1", "--json")
+    table3 = run_json(capsys, "bench", "table3", "--seeds", "1", "--json")["success_rate"]
+    assert set(data["mean_sr"]) == {"0.0", "1.0"}
+    for variant, rates in table3.items():
+        assert data["mean_sr"]["1.0"][variant] == round(sum(rates.values()) / len(rates), 1)
+    assert all(0.0 <= sr <= 100.0 for point in data["mean_sr"].values() for sr in point.values())

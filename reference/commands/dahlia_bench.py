@@ -123,7 +123,7 @@ def _calibrate(args) -> int:
 
 def _sweep(args) -> int:
     from llm_stub.tabletop import Mechanism, ScriptedTabletopLLM
-    from reference.llm import MeteredLLM
+    from reference.harness.llms import CheckedLLM
     _seeds(args.seeds)
     try:
         values = [float(v) for v in args.values.split(",") if v.strip()]
@@ -134,7 +134,7 @@ def _sweep(args) -> int:
     tasks = TABLE3 if args.table == "table3" else TABLE4
     out = {}
     for value in values:
-        factory = lambda v=value: MeteredLLM(ScriptedTabletopLLM(mechanism=Mechanism(novelty_power=v)))  # noqa: E731
+        factory = lambda v=value: CheckedLLM(ScriptedTabletopLLM(mechanism=Mechanism(novelty_power=v)))  # noqa: E731
         rates = bench_rates(tasks, BENCH_ORDER, args.seeds, llm_factory=factory)
         out[str(value)] = {v: round(sum(rates[v].values()) / len(tasks), 1) for v in BENCH_ORDER}
         print(f"novelty_power {value}: " + ", ".join(f"{v} {out[str(value)][v]:.1f}" for v in BENCH_ORDER),
