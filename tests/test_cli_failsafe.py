@@ -244,10 +244,17 @@ def test_one_action_is_singular():
 # --------------------------------------------------------------------------- interrupts
 
 
+def _as_a_foreground_command() -> None:
+    """In the child before exec: SIGINT at its default, as for a command started at a terminal. A shell
+    starts a background job (`pytest &`, a CI runner) with SIGINT ignored, and Python keeps an inherited
+    SIG_IGN, so without this the tests would measure the runner's job control, not lhref."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def start(*args, cwd=None) -> subprocess.Popen:
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     return subprocess.Popen([sys.executable, "-m", "reference", *map(str, args)], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, cwd=cwd or ROOT, env=env)
+                            stderr=subprocess.PIPE, cwd=cwd or ROOT, env=env, preexec_fn=_as_a_foreground_command)
 
 
 def interrupt(proc: subprocess.Popen, after: float) -> tuple[int, str, float]:
@@ -295,7 +302,7 @@ def test_ctrl_c_during_fixtures_record_keeps_the_committed_recording(tmp_path):
             f"fixtures.RECORDED = Path({str(recorded)!r}); from reference.cli import main; "
             "sys.exit(main(['fixtures', 'record', '--only', 'tta-base-hard-0003']))")
     proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT,
-                            env={**os.environ, "PYTHONPATH": str(ROOT)})
+                            env={**os.environ, "PYTHONPATH": str(ROOT)}, preexec_fn=_as_a_foreground_command)
     # interrupt while the episode runs: once its temporary recording exists (a fixed delay can land after the
     # command ended, during interpreter shutdown, when Python no longer answers SIGINT with KeyboardInterrupt)
     deadline = time.monotonic() + 60
