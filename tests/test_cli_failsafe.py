@@ -13,6 +13,7 @@ from pathlib import Path
 
 import pytest
 
+from real_llm import alive
 from worlds.household.testing import tiny_scene
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -384,14 +385,6 @@ def _pool_workers(pid: int) -> list[int]:
     return out
 
 
-def _alive(pid: int) -> bool:
-    try:
-        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
-    except OSError:
-        return False
-    return state != "Z"
-
-
 def _bench_with_two_workers() -> tuple[subprocess.Popen, list[int]]:
     proc = start("bench", "table1", "--seeds", "1", "--limit", "40", "--workers", "2")
     deadline = time.monotonic() + 60
@@ -404,9 +397,9 @@ def _bench_with_two_workers() -> tuple[subprocess.Popen, list[int]]:
 
 def _gone_within(pids: list[int], seconds: float) -> bool:
     deadline = time.monotonic() + seconds
-    while any(_alive(p) for p in pids) and time.monotonic() < deadline:
+    while any(alive(p) for p in pids) and time.monotonic() < deadline:
         time.sleep(0.05)
-    return not any(_alive(p) for p in pids)
+    return not any(alive(p) for p in pids)
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux") or (os.cpu_count() or 1) < 2,

@@ -75,21 +75,16 @@ def _start(server) -> None:
     print(f"local-llm: {server.name} at {server.base_url} (server pid {server.pid}, log {server.log})", flush=True)
 
 
-def _raise_interrupt(signum, frame) -> None:
-    raise KeyboardInterrupt
-
-
-def _terminate_as_interrupt() -> None:
-    """SIGTERM and SIGINT end the command the way Ctrl-C does, so the server is stopped on the way out
-    (SIGINT too: a shell starts a background job with SIGINT ignored, and `serve` must still stop on it)."""
+def _interrupt_even_in_the_background() -> None:
+    """SIGINT ends the command the way Ctrl-C does, so the server is stopped on the way out, even when a shell
+    started it with SIGINT ignored (`serve &` must still stop on it). SIGTERM already does (`reference.cli.main`)."""
     if threading.current_thread() is threading.main_thread():
-        signal.signal(signal.SIGTERM, _raise_interrupt)
-        signal.signal(signal.SIGINT, _raise_interrupt)
+        signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 def _serve(args) -> int:
     server = _server(args)
-    _terminate_as_interrupt()
+    _interrupt_even_in_the_background()
     try:
         _start(server)
         print("local-llm: Ctrl-C stops it", flush=True)
@@ -103,7 +98,7 @@ def _serve(args) -> int:
 def _run(args) -> int:
     argv = args.argv[1:] if args.argv[:1] == ["--"] else args.argv
     server = _server(args)
-    _terminate_as_interrupt()
+    _interrupt_even_in_the_background()
     try:
         _start(server)
         command = [a.replace("{url}", server.base_url).replace("{model}", server.name) for a in argv]

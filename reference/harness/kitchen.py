@@ -20,16 +20,14 @@ class KitchenWorld(tabletop.TabletopWorld):
     """The kitchen as its reporter perceives it: the names perception gives and each snapshot as the kitchen
     camera's RGB and depth images (`worlds.tabletop.kitchen_camera`), as on the tabletop."""
 
-    def observe(self) -> dict:
+    def camera_doc(self) -> dict:
         from worlds.tabletop.depth import camera_doc
         from worlds.tabletop.kitchen_camera import KITCHEN_PX_PER_M
-        return {"camera": camera_doc(KITCHEN_PX_PER_M), "objects": [{"name": n} for n in self.env.api.get_obj_names()]}
+        return camera_doc(KITCHEN_PX_PER_M)
 
-    def images(self) -> tuple[str, ...]:
-        from llm_stub.openai_compat import png_data_url
+    def camera_pngs(self) -> tuple[bytes, bytes]:
         from worlds.tabletop.kitchen_camera import kitchen_camera_pngs
-        self.save_render()
-        return tuple(png_data_url(png) for png in kitchen_camera_pngs(self.env.kitchen))
+        return kitchen_camera_pngs(self.env.kitchen)
 
 
 def plan_interface(api) -> dahlia.PlanInterface:

@@ -34,16 +34,24 @@ class TabletopWorld:
         return self.env.api.get_obj_names()
 
     def observe(self) -> dict:
-        from worlds.tabletop.depth import camera_doc
-        return {"camera": camera_doc(), "objects": [{"name": n} for n in self.env.api.get_obj_names()]}
+        return {"camera": self.camera_doc(), "objects": [{"name": n} for n in self.object_names()]}
 
     def images(self) -> tuple[str, ...]:
         from llm_stub.openai_compat import png_data_url
+        self.save_render()
+        return tuple(png_data_url(png) for png in self.camera_pngs())
+
+    def camera_doc(self) -> dict:
+        """What the reporter is told about its camera (resolution, frame)."""
+        from worlds.tabletop.depth import camera_doc
+        return camera_doc()
+
+    def camera_pngs(self) -> tuple[bytes, bytes]:
+        """The camera's RGB and depth images of the scene now."""
         from worlds.tabletop.depth import CAMERA_PX_PER_M, depth_png
         from worlds.tabletop.render import render_png
-        self.save_render()
         world = self.env.world
-        return (png_data_url(render_png(world, CAMERA_PX_PER_M, labels=False)), png_data_url(depth_png(world)))
+        return render_png(world, CAMERA_PX_PER_M, labels=False), depth_png(world)
 
     def save_render(self) -> None:
         if self.render_dir is not None:  # before/after of each episode: shot 1, 2 = episode 1; 3, 4 = episode 2 ...
