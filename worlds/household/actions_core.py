@@ -16,8 +16,7 @@ from .vocabulary import HOLDS
 _CLEARED_BY_WALK = ("INSIDE", "CLOSE", "FACING")
 
 
-def fail(code: str, message: str) -> Failure:
-    return Failure(code, message)
+fail = Failure  # fail(code, message): the precondition that does not hold, and why
 
 
 def is_seated(state: State) -> bool:
@@ -62,7 +61,7 @@ def walk(state: State, target: int):
     edit.delete_all(char, _CLEARED_BY_WALK, reverse=True)
     edit.add(char, "INSIDE", room)
     if room != target:
-        for container in edit.view().targets(target, "INSIDE"):
+        for container in edit.targets(target, "INSIDE"):
             if not nodes[container].is_room:
                 edit.add(char, "CLOSE", container, both=True)
         for part in state.graph.body_parts:
@@ -74,9 +73,9 @@ def walk(state: State, target: int):
         edit.add(char, "CLOSE", obj, both=True)
         edit.add(obj, "INSIDE", room)
     if "CAN_OPEN" in nodes[target].properties:
-        for inner in edit.view().sources(target, "INSIDE"):
+        for inner in edit.sources(target, "INSIDE"):
             edit.add(char, "CLOSE", inner, both=True)
-    for surface in edit.view().targets(target, "ON"):
+    for surface in edit.targets(target, "ON"):
         edit.add(char, "CLOSE", surface, both=True)
     return edit.commit()
 

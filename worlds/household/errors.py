@@ -69,7 +69,7 @@ class Failure(str):
     def __new__(cls, code: str, message: str):
         if code not in _KNOWN_REASONS:
             raise ValueError(f"unknown failure code {code!r}")
-        return super().__new__(cls, f"{code}: {message}")
+        return str.__new__(cls, f"{code}: {message}")
 
     @property
     def code(self) -> str:

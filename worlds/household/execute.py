@@ -4,8 +4,6 @@ script replay with VirtualHome's stop-at-first-failure rule (`ScriptExecutor.exe
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 from . import actions_body as body
 from . import actions_core as core
 from .errors import Failure, ScriptError
@@ -71,11 +69,36 @@ def attempt(state: State, action) -> tuple[bool, State, Failure | None]:
     return True, result, None
 
 
-@dataclass(frozen=True)
 class Step:
-    line: str
-    ok: bool
-    reason: str | None
+    """One replayed line: `line` (its text), `ok`, and `reason` (the `Failure`, None when ok).
+    The text is rendered from the parsed `script_line` when first read: a replay whose caller
+    wants only verdicts, as a search does, never renders it."""
+
+    __slots__ = ("script_line", "ok", "reason", "_text")
+
+    def __init__(self, script_line: ScriptLine, ok: bool, reason: Failure | None):
+        self.script_line = script_line
+        self.ok = ok
+        self.reason = reason
+        self._text = None
+
+    @property
+    def line(self) -> str:
+        if self._text is None:
+            self._text = str(self.script_line)
+        return self._text
+
+    def _fields(self) -> tuple:
+        return (self.line, self.ok, self.reason)
+
+    def __eq__(self, other) -> bool:
+        return self._fields() == other._fields() if isinstance(other, Step) else NotImplemented
+
+    def __hash__(self) -> int:
+        return hash(self._fields())
+
+    def __repr__(self) -> str:
+        return f"Step(line={self.line!r}, ok={self.ok!r}, reason={self.reason!r})"
 
 
 def run_lines(state: State, lines: list[ScriptLine], keep_going: bool = False) -> tuple[list[Step], State]:
@@ -85,11 +108,11 @@ def run_lines(state: State, lines: list[ScriptLine], keep_going: bool = False) -
     for line in lines:
         result = apply(state, line)
         if isinstance(result, Failure):
-            steps.append(Step(str(line), False, str(result)))
+            steps.append(Step(line, False, result))
             if not keep_going:
                 break
         else:
-            steps.append(Step(str(line), True, None))
+            steps.append(Step(line, True, None))
             state = result
     return steps, state
 

@@ -8,25 +8,28 @@ A VirtualHome environment graph is `{"nodes": [...], "edges": [...]}` (VirtualHo
 from __future__ import annotations
 
 from itertools import chain, compress, repeat
-from operator import contains, eq, itemgetter, methodcaller
+from operator import contains, eq, methodcaller
+from types import MappingProxyType
 
 from .errors import GraphError
 from .vocabulary import PROPERTIES, RELATIONS, ROOM_CATEGORY, STATES
 
 EMPTY: tuple = ()
+NO_EDGES = MappingProxyType({})  # the index of a relation that is not in the vocabulary
+_NO_RELATION = object()
 RELATION_SPELLING = {r: r for r in RELATIONS} | {r.lower(): r for r in RELATIONS}
 _KNOWN_STATES = frozenset(STATES)
 _KNOWN_PROPERTIES = frozenset(PROPERTIES)
-_KNOWN_RELATIONS = frozenset(RELATIONS)
 _ONLY_INT = {int}
 _ONLY_LIST = {list}
 _ONLY_STR = {str}
 
 
 class Node:
-    """One scene-graph node; `properties` is a frozenset, `states` are in `State.states_of`."""
+    """One scene-graph node; `properties` is a frozenset, `states` are in `State.states_of`;
+    `is_room` says whether its category is Rooms."""
 
-    __slots__ = ("id", "class_name", "category", "properties", "raw")
+    __slots__ = ("id", "class_name", "category", "properties", "raw", "is_room", "_label")
 
     def __init__(self, node_id: int, class_name: str, category, properties: frozenset, raw: dict):
         self.id = node_id
@@ -34,13 +37,15 @@ class Node:
         self.category = category
         self.properties = properties
         self.raw = raw  # the input dict, re-emitted on save so unknown fields survive
-
-    @property
-    def is_room(self) -> bool:
-        return self.category == ROOM_CATEGORY
+        self.is_room = category == ROOM_CATEGORY  # a plain attribute: room_of and Walk read it per hop
+        self._label = None
 
     def __repr__(self) -> str:
-        return f"<{self.class_name}> ({self.id})"
+        # Failure messages name nodes: a search prints the same few nodes thousands of times.
+        label = self._label
+        if label is None:
+            label = self._label = f"<{self.class_name}> ({self.id})"
+        return label
 
 
 def _names(value, field: str, known: frozenset, what: str) -> tuple:
@@ -63,8 +68,7 @@ def _node_id(value, field: str) -> int:
     return value
 
 
-_NODE_COLUMNS = (itemgetter("id"), itemgetter("class_name"), itemgetter("properties"), itemgetter("states"),
-                 methodcaller("get", "category"))
+_NODE_FIELDS = ("id", "class_name", "properties", "states", "category")
 _CATEGORY_TYPES = {str, type(None)}
 
 
@@ -129,9 +133,11 @@ class Graph:
     """An immutable, validated, indexed VirtualHome scene graph (the base every state shares).
 
     Loading validates every field of every node and edge (an id is an exact `int`, names are
-    known, edges do not dangle) and builds one forward index `(from_id, relation) -> [to_id, ...]`.
-    Both are done in bulk on the valid path: nodes column by column at C level, edges in one loop
-    that touches the index only where a run of edges with the same `(from_id, relation)` starts.
+    known, edges do not dangle) and builds one forward index, `index[relation][from_id] ->
+    [to_id, ...]` (every relation of the vocabulary has its dict; from_ids in order of their first
+    edge of that relation). Both are done in bulk on the valid path: nodes column by column at C
+    level, edges in one loop that touches the index only where a run of edges with the same
+    `(from_id, relation)` starts, and the relation's dict only where the relation changes.
     Anything unusual (a bad field, names in another case) falls back to a slow path that names the
     first bad field or normalises the names. Reverse lookups are answered per (node, relation) on
     demand and cached: the per-relation target sets built while validating answer "none" at once.
@@ -145,32 +151,33 @@ class Graph:
                 raise GraphError(key, "missing or not a list")
         self.document = document
         self._load_nodes(document["nodes"])
-        self.out: dict[tuple, list] = {}
+        self.index: dict[str, dict[int, list]] = {relation: {} for relation in RELATIONS}
         self._targets_of: dict[str, set] = {}   # relation -> every to_id of that relation
-        self._runs: dict[str, tuple] = {}
         self._sources: dict[tuple, tuple] = {}   # (node, relation) -> base sources, filled on demand
         self._load_edges(document["edges"])
 
     # --- nodes --------------------------------------------------------------------------------
     def _load_nodes(self, raws: list) -> None:
         try:
-            ids, classes, properties, states, categories = (list(map(column, raws)) for column in _NODE_COLUMNS)
-            valid = (set(map(type, ids)) <= _ONLY_INT and len(set(ids)) == len(ids)
+            # `dict.get` by column: a missing field reads None, which fails its type check below.
+            ids, classes, properties, states, categories = (list(map(dict.get, raws, repeat(key))) for key in _NODE_FIELDS)
+            raw_by_id = dict(zip(ids, raws))
+            valid = (set(map(type, ids)) <= _ONLY_INT and len(raw_by_id) == len(ids)
                      and set(map(type, classes)) <= _ONLY_STR and all(classes)
                      and set(map(type, properties)) <= _ONLY_LIST and set(map(type, states)) <= _ONLY_LIST
                      and _KNOWN_PROPERTIES.issuperset(chain.from_iterable(properties))
                      and _KNOWN_STATES.issuperset(chain.from_iterable(states))
                      and set(map(type, categories)) <= _CATEGORY_TYPES)
             normalised = None
-        except (KeyError, TypeError, AttributeError):
+        except TypeError:  # a node that is not a dict, an unhashable id
             valid = False
         if not valid:
             ids, classes, normalised = self._diagnose_nodes(raws)
             properties = [names[0] for names in normalised.values()]
+            raw_by_id = dict(zip(ids, raws))
         # Every Walk reads the body parts: one C-level pass here is cheaper than any later.
         self.body_parts = tuple(compress(ids, map(contains, properties, repeat("BODY_PART"))))
         self._ids, self._classes = ids, classes
-        raw_by_id = dict(zip(ids, raws))
         self.node_ids = raw_by_id.keys()
         self.nodes: dict[int, Node] = NodeTable(raw_by_id, normalised)
         self.initial_states: dict[int, tuple] = InitialStates(raw_by_id, normalised)
@@ -225,63 +232,65 @@ class Graph:
             self._index_edges_any_case(edges)
 
     def _index_edges(self, edges: list) -> bool:
-        """The hot loop of loading: per edge, read the three fields and compare with the previous
-        edge; the index is touched only where a run of one (from_id, relation) starts, and the
-        from_id's type and membership and the relation are checked there. In a run the from_id
-        is still checked to be an exact int (1.0 and True equal 1). The to_ids are checked in bulk
-        afterwards: exact ints (per value, so none hides behind an equal int), and members of the
-        graph, per relation: these sets are kept to answer reverse lookups. False on anything the
-        slow path must look at (it then names the field)."""
-        out, nodes, known = self.out, self.node_ids, _KNOWN_RELATIONS
-        runs = self._runs  # relation -> ([from_id, ...], [its target list, ...])
-        last_from = last_relation = targets = None
-        exact_int = int  # a local: `type(f) is exact_int` is the cheapest exact-type test
+        """The hot loop of loading: per edge, read the three fields, check that the to_id is an
+        exact int (1.0 and True equal 1) and compare with the previous edge; the index is touched
+        only where a run of one (from_id, relation) starts, and the from_id's type and membership
+        are checked there; the relation is looked up (which checks it) only where it changes. In a
+        run the from_id is still checked to be an exact int. That the to_ids are nodes is checked
+        in bulk afterwards, per relation: these sets are kept to answer reverse lookups. False on
+        anything the slow path must look at (it then names the field)."""
+        index, nodes = self.index, self.node_ids
+        last_from = targets = by_from = None
+        last_relation = _NO_RELATION  # equal to no input (a null relation_type must be looked up too)
+        exact_int = int  # a local: `type(x) is exact_int` is the cheapest exact-type test
         try:
             for edge in edges:
                 f = edge["from_id"]
                 r = edge["relation_type"]
-                if f == last_from and r == last_relation and type(f) is exact_int:
-                    targets.append(edge["to_id"])  # `list.append` by name: CPython's specialised call
-                    continue
-                if type(f) is not exact_int or f not in nodes or r not in known:
+                t = edge["to_id"]
+                if type(t) is not exact_int:  # here, not in bulk afterwards: one pass fewer
                     return False
-                key = (f, r)
-                targets = out.get(key)
+                if f == last_from and r == last_relation and type(f) is exact_int:
+                    targets.append(t)  # `list.append` by name: CPython's specialised call
+                    continue
+                if type(f) is not exact_int or f not in nodes:
+                    return False
+                if r != last_relation:
+                    by_from = index.get(r)  # None for a name not spelled as in the vocabulary
+                    if by_from is None:
+                        return False
+                    last_relation = r
+                targets = by_from.get(f)
                 if targets is None:
-                    targets = out[key] = []
-                    found = runs.get(r)
-                    if found is None:
-                        runs[r] = ([f], [targets])
-                    else:
-                        found[0].append(f)
-                        found[1].append(targets)
-                last_from, last_relation = f, r
-                targets.append(edge["to_id"])
+                    targets = by_from[f] = []
+                last_from = f
+                targets.append(t)
         except (KeyError, TypeError):  # not a dict, a missing key, an unhashable name
             return False
-        if not set(map(type, chain.from_iterable(out.values()))) <= _ONLY_INT:
-            return False
-        for relation, (_, lists) in runs.items():
-            targets = self._targets_of[relation] = set().union(*lists)
-            if not nodes >= targets:
-                return False
+        return self._check_targets()
+
+    def _check_targets(self) -> bool:
+        """The to_ids in bulk: nodes of the graph (the per-relation sets are kept)."""
+        for relation, by_from in self.index.items():
+            if by_from:
+                targets = self._targets_of[relation] = set().union(*by_from.values())
+                if not self.node_ids >= targets:
+                    return False
         return True
 
     def _index_edges_any_case(self, edges: list) -> None:
         """The slow path for relation names in other cases (VirtualHome reads `relation_type.upper()`)."""
-        self.out.clear()
+        self.index = {relation: {} for relation in RELATIONS}
         self._targets_of.clear()
-        self._runs.clear()
         for edge in edges:
-            f, relation, t = edge["from_id"], edge["relation_type"].upper(), edge["to_id"]
-            key = (f, relation)
-            if key not in self.out:
-                self.out[key] = []
-                froms, lists = self._runs.setdefault(relation, ([], []))
-                froms.append(f)
-                lists.append(self.out[key])
-            self.out[key].append(t)
-            self._targets_of.setdefault(relation, set()).add(t)
+            by_from = self.index[edge["relation_type"].upper()]
+            found = by_from.get(edge["from_id"])
+            if found is None:
+                found = by_from[edge["from_id"]] = []
+            found.append(edge["to_id"])
+        for relation, by_from in self.index.items():
+            if by_from:
+                self._targets_of[relation] = set().union(*by_from.values())
 
     def _check_edge(self, i: int, edge) -> None:
         field = f"edges[{i}]"
@@ -300,7 +309,12 @@ class Graph:
 
     # --- queries ------------------------------------------------------------------------------
     def base_targets(self, node_id: int, relation: str):
-        return self.out.get((node_id, relation), EMPTY)
+        """Nodes `t` with a loaded edge (node_id, relation, t), in edge order (the index's own list)."""
+        return self.index.get(relation, NO_EDGES).get(node_id, EMPTY)
+
+    def base_keys(self):
+        """Every loaded (from_id, relation) with an edge."""
+        return [(f, relation) for relation, by_from in self.index.items() for f in by_from]
 
     def base_sources(self, node_id: int, relation: str) -> tuple:
         """Base nodes with an edge (f, relation, node_id), in order of their first edge of that
@@ -313,7 +327,7 @@ class Graph:
             if targets is None or node_id not in targets:
                 found = EMPTY
             else:
-                froms, lists = self._runs[relation]
-                found = tuple(compress(froms, map(contains, lists, repeat(node_id))))
+                by_from = self.index[relation]
+                found = tuple(compress(by_from, map(contains, by_from.values(), repeat(node_id))))
             self._sources[key] = found
         return found

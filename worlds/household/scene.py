@@ -11,7 +11,7 @@ edges keep their original order and new edges follow in the order they were adde
 from __future__ import annotations
 
 from .errors import GraphError
-from .graph import EMPTY, RELATION_SPELLING, Graph, Node
+from .graph import EMPTY, NO_EDGES, RELATION_SPELLING, Graph, Node
 
 __all__ = ["State", "Edit", "Graph", "Node"]
 
@@ -58,31 +58,20 @@ class State:
 
     def targets(self, node_id: int, relation: str) -> tuple:
         """Nodes `t` with an edge (node_id, relation, t), in edge order."""
-        key = (node_id, relation)
-        found = self._out.get(key)
+        found = self._out.get((node_id, relation))
         if found is not None:
             return found
-        return tuple(self.graph.out.get(key, EMPTY))
+        return tuple(self.graph.index.get(relation, NO_EDGES).get(node_id, EMPTY))
 
     def targets_view(self, node_id: int, relation: str):
         """The same nodes as `targets`, as a read-only sequence that may be the base index's own
         list (no copy): for membership tests and loops in the hot paths of actions."""
-        key = (node_id, relation)
-        found = self._out.get(key)
-        return found if found is not None else self.graph.out.get(key, EMPTY)
+        found = self._out.get((node_id, relation))
+        return found if found is not None else self.graph.index.get(relation, NO_EDGES).get(node_id, EMPTY)
 
     def sources(self, node_id: int, relation: str) -> tuple:
-        """Nodes `f` with an edge (f, relation, node_id)."""
-        key = (node_id, relation)
-        base = self.graph.base_sources(node_id, relation)
-        removed = self._in_del.get(key)
-        added = self._in_add.get(key)
-        if not removed and not added:
-            return tuple(base)
-        kept = [f for f in base if not removed or f not in removed]
-        if added:
-            kept.extend(sorted(added - set(kept)))
-        return tuple(kept)
+        """Nodes `f` with an edge (f, relation, node_id): base sources in base order, then added ones sorted."""
+        return _sources(self.graph, self._in_add, self._in_del, node_id, relation)
 
     def has_edge(self, f: int, relation: str, t: int) -> bool:
         return t in self.targets_view(f, relation)
@@ -200,8 +189,22 @@ class State:
 
     def edge_set(self) -> frozenset:
         """All current edges as (from, relation, to) triples (for tests and comparisons)."""
-        keys = set(self.graph.out) | set(self._out)
+        keys = set(self.graph.base_keys()) | set(self._out)
         return frozenset((f, r, t) for (f, r) in keys for t in self.targets(f, r))
+
+
+def _sources(graph: Graph, in_add: dict, in_del: dict, node_id: int, relation: str) -> tuple:
+    """`State.sources` on the reverse overlay `in_add`/`in_del` (a state's, or an edit's so far)."""
+    key = (node_id, relation)
+    base = graph.base_sources(node_id, relation)  # a tuple
+    removed = in_del.get(key)
+    added = in_add.get(key)
+    if not removed and not added:
+        return base
+    kept = [f for f in base if f not in removed] if removed else list(base)
+    if added:
+        kept.extend(sorted(added - set(kept)))
+    return tuple(kept)
 
 
 class Edit:
@@ -211,24 +214,34 @@ class Edit:
     the states or the grab memory only when it first writes them (a search tries many actions
     that change little, on states whose overlays grow along a trajectory)."""
 
-    __slots__ = ("base", "_out", "_in_add", "_in_del", "_states", "_grabbed", "_owned")
+    __slots__ = ("base", "_index", "_out", "_in_add", "_in_del", "_states", "_grabbed", "_edges_owned", "_owned")
 
-    _EDGES, _STATES, _GRABBED = 1, 2, 4
+    _STATES, _GRABBED = 1, 2
 
     def __init__(self, state: State):
         self.base = state
+        self._index = state.graph.index
         self._out = state._out
         self._in_add = state._in_add
         self._in_del = state._in_del
         self._states = state._states
         self._grabbed = state._grabbed
+        self._edges_owned = False  # the three edge dicts are copied together, on the first edge write
         self._owned = 0
 
     def _own_edges(self) -> None:
-        if not self._owned & Edit._EDGES:
-            self._out, self._in_add, self._in_del = dict(self._out), dict(self._in_add), dict(self._in_del)
-            self._owned |= Edit._EDGES
+        self._out, self._in_add, self._in_del = dict(self._out), dict(self._in_add), dict(self._in_del)
+        self._edges_owned = True
 
+    # --- the state as edited so far (effects read it, as VirtualHome's state changers do) -----
+    def targets(self, node_id: int, relation: str) -> tuple:
+        found = self._out.get((node_id, relation))
+        return found if found is not None else tuple(self._index.get(relation, NO_EDGES).get(node_id, EMPTY))
+
+    def sources(self, node_id: int, relation: str) -> tuple:
+        return _sources(self.base.graph, self._in_add, self._in_del, node_id, relation)
+
+    # --- edges --------------------------------------------------------------------------------
     def add(self, f: int, relation: str, t: int, both: bool = False) -> None:
         """Add edge (f, relation, t) (and the reverse when `both`); adding an existing edge is a no-op."""
         self._add(f, relation, t)
@@ -239,10 +252,11 @@ class Edit:
         key = (f, r)
         current = self._out.get(key)
         if current is None:
-            current = self.base.graph.out.get(key, EMPTY)  # the base list itself: read, not copied
+            current = self._index.get(r, NO_EDGES).get(f, EMPTY)  # the base list itself: read, not copied
         if t in current:
             return
-        self._own_edges()
+        if not self._edges_owned:
+            self._own_edges()
         self._out[key] = (*current, t)
         rkey = (t, r)
         removed = self._in_del.get(rkey)
@@ -261,12 +275,13 @@ class Edit:
         key = (f, r)
         current = self._out.get(key)
         if current is None:
-            current = self.base.graph.out.get(key, EMPTY)
+            current = self._index.get(r, NO_EDGES).get(f, EMPTY)
         try:
             i = current.index(t)
         except ValueError:
             return
-        self._own_edges()
+        if not self._edges_owned:
+            self._own_edges()
         kept = current[:i] + current[i + 1:]  # C-level slices; a repeated edge goes too
         self._out[key] = tuple(kept) if t not in kept else tuple(x for x in kept if x != t)
         self._note_deleted(f, r, t)
@@ -282,20 +297,29 @@ class Edit:
             self._in_del[rkey] = removed | {f} if removed else frozenset((f,))
 
     def delete_all(self, node_id: int, relations, reverse: bool) -> None:
-        """Delete every edge from `node_id` with these relations (and into it when `reverse`)."""
-        self._own_edges()  # before the view: it reads the dicts as they are being edited
-        view = self.view()
+        """Delete every edge from `node_id` with these relations (and into it when `reverse`),
+        relation by relation, each reading the edges as deleted so far."""
+        if not self._edges_owned:
+            self._own_edges()
+        out, index, in_add, in_del = self._out, self._index, self._in_add, self._in_del
+        graph = self.base.graph
         for r in relations:
             key = (node_id, r)
-            current = self._out.get(key)
+            current = out.get(key)
             if current is None:
-                current = self.base.graph.out.get(key, EMPTY)
+                current = index.get(r, NO_EDGES).get(node_id, EMPTY)
             if current:
-                self._out[key] = EMPTY  # all at once, not one tuple per deleted edge
-                for t in current:
-                    self._note_deleted(node_id, r, t)
+                out[key] = EMPTY  # all at once, not one tuple per deleted edge
+                for t in current:  # `_note_deleted(node_id, r, t)`, inlined: the hottest loop of a Walk
+                    rkey = (t, r)
+                    added = in_add.get(rkey)
+                    if added and node_id in added:
+                        in_add[rkey] = added - {node_id}
+                    else:
+                        removed = in_del.get(rkey)
+                        in_del[rkey] = removed | {node_id} if removed else frozenset((node_id,))
             if reverse:
-                for f in view.sources(node_id, r):
+                for f in _sources(graph, in_add, in_del, node_id, r):
                     self._delete(f, r, node_id)
 
     def set_states(self, node_id: int, remove=(), add=()) -> None:
