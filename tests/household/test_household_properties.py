@@ -86,3 +86,34 @@ def test_snapshot_restore_round_trips(scene, steps, cut):
     assert replayed == history[-1] and replayed.to_dict() == history[-1].to_dict()
     assert snapshot.to_dict() == frozen
     assert State.from_dict(history[-1].to_dict()).edge_set() == history[-1].edge_set()
+
+
+def _expected_sources(state):
+    """(node, relation) -> its sources, from first principles: the current edge set, ordered as
+    documented (`State.sources`): base sources in the order of their first edge of that relation
+    in the document, then the added ones sorted."""
+    first_edge = {}
+    for edge in state.graph.document["edges"]:
+        first_edge.setdefault((edge["relation_type"].upper(), edge["from_id"]), len(first_edge))
+    loaded = {(edge["to_id"], edge["relation_type"].upper(), edge["from_id"]) for edge in state.graph.document["edges"]}
+    current = {}
+    for f, r, t in state.edge_set():
+        current.setdefault((t, r), set()).add(f)
+    keys = set(current) | {(t, r) for t, r, _ in loaded}
+    expected = {}
+    for t, r in keys:
+        now = current.get((t, r), set())
+        in_base = sorted((f for f in now if (t, r, f) in loaded), key=lambda f: first_edge[(r, f)])
+        expected[(t, r)] = tuple(in_base + sorted(now - set(in_base)))
+    return expected
+
+
+@given(st.integers(0, 3), st.lists(_step, max_size=25))
+def test_reverse_lookups_match_the_edges_after_any_sequence(scene, steps):
+    # State.sources is kept by bookkeeping on every edit (Edit.delete_all clears a node's reverse
+    # side in one step): it must answer exactly what the edge set says, in the documented order.
+    state = _scenes()[scene]
+    for action, picks in steps:
+        _, state, _ = attempt(state, _line(state, action, picks))
+    for (node, relation), sources in _expected_sources(state).items():
+        assert state.sources(node, relation) == sources, (node, relation)

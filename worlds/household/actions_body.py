@@ -43,7 +43,7 @@ def sit_or_lie(state: State, obj: int, lying: bool):
     edit = state.edit()
     edit.add(state.char, "ON", obj)
     if not lying:
-        for faced in state.targets(obj, "FACING"):
+        for faced in state.targets_view(obj, "FACING"):
             edit.add(state.char, "FACING", faced)
     edit.set_states(state.char, remove=("SITTING" if lying else "LYING",), add=(posture,))
     return edit.commit()
@@ -61,7 +61,7 @@ def stand_up(state: State):
 def turn_to(state: State, obj: int):
     """VirtualHome TurnToExecutor: always possible; the character faces only the object."""
     edit = state.edit()
-    for faced in state.targets(state.char, "FACING"):
+    for faced in state.targets_view(state.char, "FACING"):
         edit.delete(state.char, "FACING", faced)
     edit.add(state.char, "FACING", obj)
     return edit.commit()
@@ -84,7 +84,7 @@ def watch(state: State, obj: int):
         return fail("other-room", f"{node} is not in the character's room")
     if not state.is_facing(obj):
         return fail("not-facing", f"{state.node(state.char)} does not face {node}")
-    if node.class_name != "computer" and is_seated(state) and obj not in state.targets(state.char, "FACING"):
+    if node.class_name != "computer" and is_seated(state) and obj not in state.targets_view(state.char, "FACING"):
         return fail("not-facing", f"{state.node(state.char)} is not facing {node} while seated")
     if state.inside_closed(obj):
         return fail("inside-closed", f"{node} is inside a closed container")
@@ -230,7 +230,7 @@ def put_on(state: State, obj: int):
 
 def put_off(state: State, obj: int):
     """VirtualHome PutOffExecutor: clothes worn (ON the character) come off."""
-    if state.char not in state.targets(obj, "ON"):
+    if state.char not in state.targets_view(obj, "ON"):
         return fail("not-worn", f"{state.node(obj)} is not on {state.node(state.char)}")
     if "CLOTHES" not in state.node(obj).properties:
         return fail("not-clothes", f"{state.node(obj)} is not clothes")

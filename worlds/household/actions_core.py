@@ -86,12 +86,12 @@ def find(state: State, target: int):
     added both ways; otherwise Find is a Walk to the target."""
     char = state.char
     node = state.node(target)
-    worn = char in state.targets(target, "ON")
-    if worn or "BODY_PART" in node.properties or state.is_close(target):
-        if not state.is_close(target):
+    close = state.is_close(target)
+    if close or char in state.targets_view(target, "ON") or "BODY_PART" in node.properties:  # close, worn or a body part
+        if not close:
             return fail("not-close", f"{state.node(char)} is not close to {node}")
         edit = state.edit()
-        for t in state.targets(char, "FACING"):
+        for t in state.targets_view(char, "FACING"):
             edit.delete(char, "FACING", t)
         edit.add(char, "CLOSE", target, both=True)
         return edit.commit()

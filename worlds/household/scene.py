@@ -272,6 +272,11 @@ class Edit:
             self._delete(t, relation, f)
 
     def _delete(self, f, r, t) -> None:
+        if self._drop(f, r, t):
+            self._note_deleted(f, r, t)
+
+    def _drop(self, f, r, t) -> bool:
+        """The forward half of deleting edge (f, r, t): False when there is no such edge."""
         key = (f, r)
         current = self._out.get(key)
         if current is None:
@@ -279,12 +284,12 @@ class Edit:
         try:
             i = current.index(t)
         except ValueError:
-            return
+            return False
         if not self._edges_owned:
             self._own_edges()
         kept = current[:i] + current[i + 1:]  # C-level slices; a repeated edge goes too
         self._out[key] = tuple(kept) if t not in kept else tuple(x for x in kept if x != t)
-        self._note_deleted(f, r, t)
+        return True
 
     def _note_deleted(self, f, r, t) -> None:
         """The reverse bookkeeping of deleting edge (f, r, t) (the edge dicts are owned)."""
@@ -319,8 +324,19 @@ class Edit:
                         removed = in_del.get(rkey)
                         in_del[rkey] = removed | {node_id} if removed else frozenset((node_id,))
             if reverse:
-                for f in _sources(graph, in_add, in_del, node_id, r):
-                    self._delete(f, r, node_id)
+                sources = _sources(graph, in_add, in_del, node_id, r)
+                if sources:
+                    for f in sources:
+                        self._drop(f, r, node_id)
+                    # The reverse half, once for all: no edge of r into node_id is left, so every
+                    # base source is removed and no added one remains.
+                    rkey = (node_id, r)
+                    in_add.pop(rkey, None)
+                    base = graph.base_sources(node_id, r)
+                    if base:
+                        in_del[rkey] = frozenset(base)
+                    else:
+                        in_del.pop(rkey, None)
 
     def set_states(self, node_id: int, remove=(), add=()) -> None:
         states = [s for s in self.view().states_of(node_id) if s not in remove]
