@@ -107,9 +107,12 @@ class State:
             inside = self.targets_view(current, "INSIDE")
             if not inside:
                 return None
-            rooms = [n for n in inside if nodes[n].is_room]
-            if rooms:
-                return min(rooms)
+            lowest_room = None
+            for n in inside:  # a plain loop: a list comprehension costs a frame in CPython 3.11
+                if nodes[n].is_room and (lowest_room is None or n < lowest_room):
+                    lowest_room = n
+            if lowest_room is not None:
+                return lowest_room
             current = min(inside)
             if current in seen:
                 return None
@@ -196,7 +199,9 @@ class State:
 def _sources(graph: Graph, in_add: dict, in_del: dict, node_id: int, relation: str) -> tuple:
     """`State.sources` on the reverse overlay `in_add`/`in_del` (a state's, or an edit's so far)."""
     key = (node_id, relation)
-    base = graph.base_sources(node_id, relation)  # a tuple
+    base = graph._sources.get(key)  # the graph's cache of base_sources, read here first: most calls hit it
+    if base is None:
+        base = graph.base_sources(node_id, relation)  # a tuple
     removed = in_del.get(key)
     added = in_add.get(key)
     if not removed and not added:

@@ -19,7 +19,7 @@ _ARGUMENT = re.compile(r"<(.+?)>\s*\((.+?)\)")
 _INSTANCE = re.compile(r"^(?:\d+\.)?(\d+)$")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class ScriptLine:
     """One parsed action: canonical action name and (class_name, node id) arguments."""
 
