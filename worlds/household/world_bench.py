@@ -39,9 +39,9 @@ BLOCK = 32  # programs timed in a row per side (see `_blocks`)
 _ACTIONS = tuple(sorted(ACTION_ARITY))
 
 
-def _our_try(state: State, line: ScriptLine):
-    """One search try on our side: the successor State or a Failure (`execute.apply`)."""
-    return apply(state, line)
+# One search try on our side is `execute.apply(state, line)` itself: the successor State or a
+# Failure. (Theirs needs a wrapper, `_Theirs.step`: a generator to advance and exceptions to catch.)
+_our_try = apply
 
 
 @dataclass
