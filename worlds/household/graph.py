@@ -175,9 +175,8 @@ class Graph:
             ids, classes, normalised = self._diagnose_nodes(raws)
             properties = [names[0] for names in normalised.values()]
             raw_by_id = dict(zip(ids, raws))
-        # Every Walk reads the body parts: one C-level pass here is cheaper than any later.
-        self.body_parts = tuple(compress(ids, map(contains, properties, repeat("BODY_PART"))))
-        self._ids, self._classes = ids, classes
+        self._ids, self._classes, self._properties = ids, classes, properties
+        self._body_parts = None
         self.node_ids = raw_by_id.keys()
         self.nodes: dict[int, Node] = NodeTable(raw_by_id, normalised)
         self.initial_states: dict[int, tuple] = InitialStates(raw_by_id, normalised)
@@ -208,6 +207,14 @@ class Graph:
             ids.append(node_id)
             classes.append(raw["class_name"])
         return ids, classes, normalised
+
+    @property
+    def body_parts(self) -> tuple:
+        """Ids of the nodes with property BODY_PART, in document order (one C-level pass, on the
+        first Walk: a graph that is only loaded or searched without walking never pays it)."""
+        if self._body_parts is None:
+            self._body_parts = tuple(compress(self._ids, map(contains, self._properties, repeat("BODY_PART"))))
+        return self._body_parts
 
     @property
     def rooms(self) -> tuple:
