@@ -61,8 +61,7 @@ def stand_up(state: State):
 def turn_to(state: State, obj: int):
     """VirtualHome TurnToExecutor: always possible; the character faces only the object."""
     edit = state.edit()
-    for faced in state.targets_view(state.char, "FACING"):
-        edit.delete(state.char, "FACING", faced)
+    edit.delete_all(state.char, ("FACING",), reverse=False)
     edit.add(state.char, "FACING", obj)
     return edit.commit()
 

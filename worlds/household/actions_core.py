@@ -14,6 +14,7 @@ from .scene import State
 from .vocabulary import HOLDS
 
 _CLEARED_BY_WALK = ("INSIDE", "CLOSE", "FACING")
+_CLEARED_BY_GRAB = ("ON", "INSIDE", "CLOSE") + HOLDS
 
 
 fail = Failure  # fail(code, message): the precondition that does not hold, and why
@@ -91,8 +92,7 @@ def find(state: State, target: int):
         if not close:
             return fail("not-close", f"{state.node(char)} is not close to {node}")
         edit = state.edit()
-        for t in state.targets_view(char, "FACING"):
-            edit.delete(char, "FACING", t)
+        edit.delete_all(char, ("FACING",), reverse=False)
         edit.add(char, "CLOSE", target, both=True)
         return edit.commit()
     return walk(state, target)
@@ -118,7 +118,7 @@ def grab(state: State, obj: int):
     room = state.room_of(char)
     origin = _first_support(state, obj)
     edit = state.edit()
-    edit.delete_all(obj, ("ON", "INSIDE", "CLOSE") + HOLDS, reverse=True)
+    edit.delete_all(obj, _CLEARED_BY_GRAB, reverse=True)
     edit.add(char, "CLOSE", obj, both=True)
     edit.add(char, hand, obj)
     if room is not None:
@@ -147,9 +147,12 @@ def _virtualhome_order(state: State, node_id: int, relation: str) -> list:
     PYTHONHASHSEED. It only decides which of several supports Grab remembers (and so where
     PutObjBack returns an object and which node becomes close); see docs/spec-notes.md ("Household world")."""
     base = state.graph.base_targets(node_id, relation)
-    current = state.targets(node_id, relation)
-    ordered = {t for t in current if t not in base}
-    ordered.update(t for t in current if t not in ordered)
+    current = state.targets_view(node_id, relation)
+    if current is base:  # untouched since loading: no added edges, the loaded ones in their order
+        return list(set(current))
+    base_set = set(base)
+    ordered = {t for t in current if t not in base_set}
+    ordered.update(current)  # the loaded ones after (re-adding a member changes no set)
     return list(ordered)
 
 

@@ -139,7 +139,10 @@ class State:
     def inside_closed(self, node_id: int) -> bool:
         """VirtualHome `_is_inside`: directly INSIDE a CLOSED node that is not a room."""
         nodes = self.graph.nodes
-        return any(not nodes[c].is_room and self.has_state(c, "CLOSED") for c in self.targets_view(node_id, "INSIDE"))
+        for container in self.targets_view(node_id, "INSIDE"):  # a loop: `any(...)` costs a generator
+            if not nodes[container].is_room and "CLOSED" in self.states_of(container):
+                return True
+        return False
 
     # --- derivation ---------------------------------------------------------------------------
     def edit(self) -> "Edit":
