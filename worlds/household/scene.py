@@ -10,6 +10,8 @@ edges keep their original order and new edges follow in the order they were adde
 
 from __future__ import annotations
 
+from itertools import filterfalse
+
 from .errors import GraphError
 from .graph import EMPTY, NO_EDGES, RELATION_SPELLING, Graph, Node
 
@@ -134,7 +136,12 @@ class State:
     def is_facing(self, node_id: int) -> bool:
         """VirtualHome `_is_character_face_to`: FACING(char, x), or FACING(char, y) and FACING(y, x)."""
         facing = self.targets_view(self.char, "FACING")
-        return node_id in facing or any(node_id in self.targets_view(y, "FACING") for y in facing)
+        if node_id in facing:
+            return True
+        for other in facing:  # a loop: `any(...)` costs a generator
+            if node_id in self.targets_view(other, "FACING"):
+                return True
+        return False
 
     def inside_closed(self, node_id: int) -> bool:
         """VirtualHome `_is_inside`: directly INSIDE a CLOSED node that is not a room."""
@@ -209,7 +216,7 @@ def _sources(graph: Graph, in_add: dict, in_del: dict, node_id: int, relation: s
     added = in_add.get(key)
     if not removed and not added:
         return base
-    kept = [f for f in base if f not in removed] if removed else list(base)
+    kept = list(filterfalse(removed.__contains__, base)) if removed else list(base)  # C-level: no comprehension frame
     if added:
         kept.extend(sorted(added - set(kept)))
     return tuple(kept)
@@ -347,8 +354,13 @@ class Edit:
                         in_del.pop(rkey, None)
 
     def set_states(self, node_id: int, remove=(), add=()) -> None:
-        states = [s for s in self.view().states_of(node_id) if s not in remove]
-        states.extend(s for s in add if s not in states)
+        current = self._states.get(node_id)  # the node's states as edited so far
+        if current is None:
+            current = self.base.graph.initial_states[node_id]
+        states = list(filterfalse(remove.__contains__, current))
+        for name in add:
+            if name not in states:
+                states.append(name)
         if not self._owned & Edit._STATES:
             self._states = dict(self._states)
             self._owned |= Edit._STATES
