@@ -302,8 +302,11 @@ class Edit:
             return False
         if not self._edges_owned:
             self._own_edges()
-        kept = current[:i] + current[i + 1:]  # C-level slices; a repeated edge goes too
-        self._out[key] = tuple(kept) if t not in kept else tuple(x for x in kept if x != t)
+        kept = list(current)  # one copy, one deletion, one tuple: fewer objects than slicing
+        del kept[i]
+        if t in kept:  # a repeated loaded edge: every copy goes
+            kept = [x for x in kept if x != t]
+        self._out[key] = tuple(kept)
         return True
 
     def _note_deleted(self, f, r, t) -> None:
