@@ -295,9 +295,7 @@ class Graph:
             if found is None:
                 found = by_from[edge["from_id"]] = []
             found.append(edge["to_id"])
-        for relation, by_from in self.index.items():
-            if by_from:
-                self._targets_of[relation] = set().union(*by_from.values())
+        self._check_targets()  # every edge was checked by `_check_edge`: this keeps the target sets
 
     def _check_edge(self, i: int, edge) -> None:
         field = f"edges[{i}]"

@@ -60,10 +60,7 @@ class State:
 
     def targets(self, node_id: int, relation: str) -> tuple:
         """Nodes `t` with an edge (node_id, relation, t), in edge order."""
-        found = self._out.get((node_id, relation))
-        if found is not None:
-            return found
-        return tuple(self.graph.index.get(relation, NO_EDGES).get(node_id, EMPTY))
+        return tuple(self.targets_view(node_id, relation))  # an overlay tuple comes back as it is
 
     def targets_view(self, node_id: int, relation: str):
         """The same nodes as `targets`, as a read-only sequence that may be the base index's own
