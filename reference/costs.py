@@ -1,7 +1,8 @@
 """TTA* Eq. 1-9: the A* evaluation f(n) = g(n) + h(n) inside one subtask (Sec. III-B).
 
-Each equation is one small function on plain numbers and vectors; choosing the
-expert data they compare against (D_rel, S, D_prog) is `reference.expert`'s job.
+Each equation is one small function on plain numbers and vectors, defined in the
+paper's order, Eq. 1 to Eq. 9; choosing the expert data they compare against
+(D_rel, S, D_prog) is `reference.expert`'s job.
 Lower is better for every cost. With similarities in [0, 1] (see
 `reference.embedding.sim`) every term below lies in [0, 1] and f in [0, 2].
 """
@@ -22,20 +23,25 @@ NO_KEY_EVIDENCE_COST = 1.0  # Eq. 9 with D_prog empty: an action no expert took 
 NO_FUTURE_COST = 1.0  # Eq. 7 with no parseable future sequence: the remaining cost is unknown, so maximal
 
 
-def norm(x: float) -> float:
-    """TTA* Eq. 8: Norm(x) = 1 - exp(-(x / 8)^3) for a mean length x >= 0.
+def f(past: float, future: float) -> float:
+    """TTA* Eq. 1: f(n) = g(n) + h(n)."""
+    return past + future
 
-    Mathematically in [0, 1); in floating point it reaches 1.0 once exp underflows
-    the last bit (x >= about 26, e.g. ``norm(27.0) == 1.0``), so the computed range is
-    [0, 1]. Huge x gives 1.0 rather than an overflow; NaN and negative x are refused.
+
+def g(path_cost: float, state_cost: float, alpha: float = ALPHA) -> float:
+    """TTA* Eq. 2: g(n) = alpha * C_path + (1 - alpha) * C_state."""
+    return alpha * path_cost + (1.0 - alpha) * state_cost
+
+
+def c_path(similarities: Sequence[float], weights: Sequence[float]) -> float:
+    """TTA* Eq. 3: C_path(H_n, G) = 1 - sum_i w_i * sim(E(H_n), E(H_tau_i)) over D_rel.
+
+    ``similarities`` are sim(E(H_n), E(H_tau_i)) for the trajectories of D_rel and
+    ``weights`` their Eq. 4 weights. An empty D_rel has no consistent path: C_path = 1.
     """
-    if not x >= 0:  # also refuses NaN
-        raise ValueError(f"norm: a length must be a number >= 0, got {x!r}")
-    try:
-        cube = (x / NORM_SCALE) ** 3
-    except OverflowError:  # x / 8 beyond about 5e102: exp(-cube) is 0 long before
-        return 1.0
-    return 1.0 - math.exp(-cube)
+    if len(similarities) != len(weights):
+        raise ValueError("c_path: one weight per expert trajectory")
+    return 1.0 - math.fsum(w * s for w, s in zip(weights, similarities))
 
 
 def softmax_weights(similarities: Sequence[float], temperature: float = TEMPERATURE) -> list[float]:
@@ -54,17 +60,6 @@ def softmax_weights(similarities: Sequence[float], temperature: float = TEMPERAT
     return [e / total for e in exps]
 
 
-def c_path(similarities: Sequence[float], weights: Sequence[float]) -> float:
-    """TTA* Eq. 3: C_path(H_n, G) = 1 - sum_i w_i * sim(E(H_n), E(H_tau_i)) over D_rel.
-
-    ``similarities`` are sim(E(H_n), E(H_tau_i)) for the trajectories of D_rel and
-    ``weights`` their Eq. 4 weights. An empty D_rel has no consistent path: C_path = 1.
-    """
-    if len(similarities) != len(weights):
-        raise ValueError("c_path: one weight per expert trajectory")
-    return 1.0 - math.fsum(w * s for w, s in zip(weights, similarities))
-
-
 def c_state(similarities: Sequence[float]) -> float:
     """TTA* Eq. 5: C_state(s_n, G) = 1 - max_{s_tau in S} sim(obs(s_n), obs(s_tau)); S empty gives 1.
 
@@ -75,9 +70,9 @@ def c_state(similarities: Sequence[float]) -> float:
     return 1.0 - max(similarities)
 
 
-def g(path_cost: float, state_cost: float, alpha: float = ALPHA) -> float:
-    """TTA* Eq. 2: g(n) = alpha * C_path + (1 - alpha) * C_state."""
-    return alpha * path_cost + (1.0 - alpha) * state_cost
+def h(action_cost: float, key_cost: float, alpha: float = ALPHA) -> float:
+    """TTA* Eq. 6: h(n) = alpha * C_action + (1 - alpha) * C_key."""
+    return alpha * action_cost + (1.0 - alpha) * key_cost
 
 
 def c_action(future_lengths: Sequence[int]) -> float:
@@ -88,6 +83,22 @@ def c_action(future_lengths: Sequence[int]) -> float:
     if not future_lengths:
         return NO_FUTURE_COST
     return norm(math.fsum(future_lengths) / len(future_lengths))
+
+
+def norm(x: float) -> float:
+    """TTA* Eq. 8: Norm(x) = 1 - exp(-(x / 8)^3) for a mean length x >= 0.
+
+    Mathematically in [0, 1); in floating point it reaches 1.0 once exp underflows
+    the last bit (x >= about 26, e.g. ``norm(27.0) == 1.0``), so the computed range is
+    [0, 1]. Huge x gives 1.0 rather than an overflow; NaN and negative x are refused.
+    """
+    if not x >= 0:  # also refuses NaN
+        raise ValueError(f"norm: a length must be a number >= 0, got {x!r}")
+    try:
+        cube = (x / NORM_SCALE) ** 3
+    except OverflowError:  # x / 8 beyond about 5e102: exp(-cube) is 0 long before
+        return 1.0
+    return 1.0 - math.exp(-cube)
 
 
 def key_position(action: str, trajectory: Sequence[str]) -> float:
@@ -107,16 +118,6 @@ def c_key(action: str, d_prog: Sequence[Sequence[str]]) -> float:
     if not d_prog:
         return NO_KEY_EVIDENCE_COST
     return 1.0 - math.fsum(key_position(action, tau) for tau in d_prog) / len(d_prog)
-
-
-def h(action_cost: float, key_cost: float, alpha: float = ALPHA) -> float:
-    """TTA* Eq. 6: h(n) = alpha * C_action + (1 - alpha) * C_key."""
-    return alpha * action_cost + (1.0 - alpha) * key_cost
-
-
-def f(past: float, future: float) -> float:
-    """TTA* Eq. 1: f(n) = g(n) + h(n)."""
-    return past + future
 
 
 @dataclass(frozen=True)

@@ -29,7 +29,7 @@ from reference.dahlia_report import Report, ReportError, parse_report, render_fe
 from reference.llm import LLM, LLMError, LLMRequest, Message, chat
 from reference.rng import seeded_rng
 from reference.sandbox import Budgets, run_plan, undefined_names
-from reference.sandbox_llm import PlanLLMMeter
+from reference.sandbox.llm_meter import PlanLLMMeter
 
 
 class DahliaWorld(Protocol):

@@ -322,26 +322,30 @@ def next_branch(node: Node) -> Node | None:
 
 
 def execute_loop(root_node: Node, run_subtask: Callable[[Node], bool]) -> ExecutionResult:
-    """TTA* Alg. 3 in iterative form (D2): the same visits as `execute`, on a tree of any size.
+    """TTA* Alg. 3 l.1-16 in iterative form (D2): the same visits as `execute`, on a tree of any size.
 
-    Start at the root's first child; after a success descend to the first child
-    (a success at a leaf ends with SUCCESS); after a failure go to
-    ``next_branch``; no branch left ends with FAILURE.
+    Each pass of the loop is one call of EXECUTE(node): start at the root's first
+    child; after a success descend to the first child (l.11; a success at a leaf
+    ends with SUCCESS, l.9, which l.12 passes up unchanged); after a failure go
+    to ``next_branch``, which is l.6's FindFallback(node) followed, while it is
+    null, by l.14's FindFallback of each ancestor whose subtree failed; no
+    branch left is l.2's ``Execute(null)``: FAILURE.
     """
     validate_tree(root_node)
     visits: list[Node] = []
     outcomes: list[bool] = []
-    node = root_node.first_child
+    node = root_node.first_child  # D1: the root itself is not run
     if node is None:
         return ExecutionResult(Status.SUCCESS, visits, outcomes)  # D1
-    while node is not None:
-        if _run(run_subtask, node, visits, outcomes):
-            if node.is_leaf:
-                return ExecutionResult(Status.SUCCESS, visits, outcomes)
-            node = node.first_child
-        else:
-            node = next_branch(node)
-    return ExecutionResult(Status.FAILURE, visits, outcomes)
+    while node is not None:  # l.2 (the loop's end): Execute(null) returns FAILURE
+        succeeded = _run(run_subtask, node, visits, outcomes)  # l.4 status <- AStarExecute(node)
+        if not succeeded:  # l.5
+            node = next_branch(node)  # l.6-7 Execute(FindFallback(node)); when null, l.14-15 up the tree (D2)
+            continue
+        if node.is_leaf:  # l.9
+            return ExecutionResult(Status.SUCCESS, visits, outcomes)  # l.9, then l.12 in every caller
+        node = node.first_child  # l.11 Execute(node.first_child)
+    return ExecutionResult(Status.FAILURE, visits, outcomes)  # l.2
 
 
 def _run(run_subtask: Callable[[Node], bool], node: Node, visits: list[Node], outcomes: list[bool]) -> bool:

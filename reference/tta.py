@@ -30,7 +30,7 @@ from reference.llm import LLM, LLMRequest
 from reference.parsing import parse_alternatives, parse_plan
 from reference.task_tree import (Node, Status, construct, execute_loop, expand, find_failures, leftmost_path,
                                  order_by_agreement, subtask_type)
-from reference.tree_format import node_ids, tree_to_json
+from reference.tree_json import node_ids, tree_to_json
 
 PLANNER_STYLES = tuple(prompts.PLANNER_STYLES)  # three planners, one request each
 PLAN_TEMPERATURE = 0.7  # planners are samples of one model, so T > 0 (not given in the paper)

@@ -139,3 +139,13 @@ def test_d_rel_is_the_exact_top_k_by_mean_similarity(rows, top_k, subtask):
     brute = sorted(range(len(segments)), key=lambda i: (-(sim(hashgram(subtask), hashgram(segments[i].subtask))
                                                           + sim(hashgram(start), hashgram(segments[i].observations[0]))) / 2, i))
     assert list(rel.indices) == brute[:top_k]
+
+
+def test_the_module_defines_the_equations_in_the_papers_order():
+    """A reader goes down costs.py beside Sec. III-B: every function cites its equation, Eq. 1 first, Eq. 9 last."""
+    import ast
+    import inspect
+    import re
+    cited = [int(re.search(r"Eq\. (\d+)", ast.get_docstring(node)).group(1))
+             for node in ast.parse(inspect.getsource(costs)).body if isinstance(node, ast.FunctionDef)]
+    assert cited == sorted(cited) and set(cited) == set(range(1, 10)), cited

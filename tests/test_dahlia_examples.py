@@ -10,7 +10,7 @@ from reference.dahlia_examples import CURRICULUM, EXAMPLE_SEEDS, EXTRA, POOL, st
 from reference.harness.tabletop import plan_interface, tabletop_env
 from reference.sandbox import run_plan
 from llm_stub.tabletop import ScriptedTabletopLLM
-from llm_stub.tabletop_tasks import SEEN, family_of
+from llm_stub.tabletop.tasks import SEEN, family_of
 
 BENCHMARK_SEEDS = range(50)  # the seeds of Tables III and IV
 

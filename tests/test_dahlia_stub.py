@@ -6,11 +6,11 @@ import math
 
 import pytest
 
-from llm_stub import tabletop as stub
-from llm_stub import tabletop_adapt as adapt
-from llm_stub.tabletop_plans import Slips, Writer, break_syntax
-from llm_stub.tabletop_repair import repair_plan
-from llm_stub.tabletop_tasks import colour_of, family_of, kind_of
+from llm_stub.tabletop import model as stub
+from llm_stub.tabletop import adapt
+from llm_stub.tabletop.plans import Slips, Writer, break_syntax
+from llm_stub.tabletop.repair import repair_plan
+from llm_stub.tabletop.tasks import colour_of, family_of, kind_of
 from reference import dahlia
 from reference.harness.tabletop import TabletopWorld, plan_interface, tabletop_env
 from reference.llm import LLMRequest, Message, chat
@@ -130,7 +130,7 @@ def test_the_stub_has_no_constant_keyed_to_a_variant_or_to_one_variants_prompt()
     names are gone and no rule looks up a section that only some variants' prompts have."""
     from pathlib import Path
     root = Path(__file__).resolve().parent.parent / "llm_stub"
-    sources = {p.name: p.read_text(encoding="utf-8") for p in root.glob("tabletop*.py")}
+    sources = {p.name: p.read_text(encoding="utf-8") for p in (root / "tabletop").glob("*.py")}
     for name, source in sources.items():
         for banned in ("COT_CUES", "CURRICULUM_ORDER", "RELEVANT_EXAMPLE", "REQUIREMENTS", "UNCOVER_EXAMPLE",
                        "General Requirements", "Orientations", "# Think:\" in", "planner-only", "\"random\"",
@@ -231,7 +231,7 @@ def test_reporter_does_not_see_hidden_blocks_but_reports_a_draped_cloth():
 
 
 def test_perceived_positions_are_within_a_pixel_or_two_of_the_truth():
-    from llm_stub import tabletop_vision as vision
+    from llm_stub.tabletop import vision
     env = tabletop_env("F", 3)
     view, images = snapshot(env)
     camera = vision.read_camera(dahlia.observation_text(view))
@@ -249,7 +249,7 @@ def test_png_decoder_reads_every_filter_type():
     """The reporter's PNG reader undoes all five row filters (our camera writes filter 0 only)."""
     import struct
     import zlib
-    from llm_stub import tabletop_vision as vision
+    from llm_stub.tabletop import vision
     from worlds.tabletop.png import _chunk
     rows = [bytes([0, 10, 20, 30, 40, 50, 60]), bytes([1, 10, 20, 30, 1, 1, 1]), bytes([2, 5, 5, 5, 5, 5, 5]),
             bytes([3, 0, 0, 0, 0, 0, 0]), bytes([4, 1, 2, 3, 4, 5, 6])]
@@ -276,7 +276,7 @@ def test_the_reporter_knows_none_of_the_checkers_constants():
                            if k.isupper() and isinstance(v, float) and any(w in k for w in ("TOLERANCE", "PITCH", "SCALE", "THRESHOLD"))}
     assert {0.042, 0.08, 0.015, 1.2} <= checker_values
     root = Path(__file__).resolve().parent.parent / "llm_stub"
-    for path in (root / "tabletop_reporter.py", root / "tabletop_vision.py"):
+    for path in (root / "tabletop" / "reporter.py", root / "tabletop" / "vision.py"):
         tree = ast.parse(path.read_text(encoding="utf-8"))
         numbers = {round(float(n.value), 6) for n in ast.walk(tree)
                    if isinstance(n, ast.Constant) and isinstance(n.value, float)}
@@ -305,7 +305,7 @@ def test_the_stub_imports_no_live_world_and_no_algorithm():
     import ast
     from pathlib import Path
     root = Path(__file__).resolve().parent.parent / "llm_stub"
-    for path in sorted(root.glob("tabletop*.py")):
+    for path in sorted((root / "tabletop").glob("*.py")):
         tree = ast.parse(path.read_text(encoding="utf-8"))
         imported = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module}
         imported |= {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from reference import golden_tools
+from reference.golden import tools as golden_tools
 
 ROOT = Path(__file__).resolve().parent.parent
 GOLDEN = ROOT / "fixtures" / "golden"

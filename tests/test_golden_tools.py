@@ -8,7 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from reference import golden, golden_tools
+from reference import golden
+from reference.golden import tools as golden_tools
 
 ROOT = Path(__file__).resolve().parent.parent
 FAST = [name for name in golden.all_suites() if name.split(".")[0] in ("task_tree", "costs", "embedding", "parse")]

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from llm_stub import household as stub
 from llm_stub.household import ScriptedHouseholdLLM
+from llm_stub.household import error_model as stub
 from reference import prompts
 from reference.llm import LLMRequest
 from reference.parsing import parse_action, parse_plan
@@ -45,7 +45,7 @@ def answers(messages, purpose: str, temperature: float, n: int = N, seed: int = 
 
 
 def test_llm_stub_imports_nothing_from_worlds():
-    for path in sorted((ROOT / "llm_stub").glob("*.py")):
+    for path in sorted((ROOT / "llm_stub").rglob("*.py")):
         tree = ast.parse(path.read_text(encoding="utf-8"))
         for node in ast.walk(tree):
             names = [a.name for a in node.names] if isinstance(node, ast.Import) else \

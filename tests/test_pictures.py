@@ -4,7 +4,7 @@ import json
 import xml.etree.ElementTree as ET
 
 from reference.cli import main
-from reference.harness.charts import bar_chart, grouped_bar_chart, line_chart, nice_ticks
+from reference.pictures.charts import bar_chart, grouped_bar_chart, line_chart, nice_ticks
 
 NS = "{http://www.w3.org/2000/svg}"
 

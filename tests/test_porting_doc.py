@@ -13,7 +13,7 @@ import pytest
 
 from reference import dahlia, dahlia_prompts, prompts
 from reference.dahlia_report import Report, Residual, render_feedback
-from reference.suites import dahlia as dahlia_suites
+from reference.golden.suites import dahlia as dahlia_suites
 
 DOC = (Path(__file__).resolve().parent.parent / "docs" / "porting.md").read_text(encoding="utf-8")
 BLOCKS = dict(re.findall(r"<!-- prompt: (\S+) -->\n```text\n(.*?)\n```", DOC, flags=re.S))

@@ -15,8 +15,8 @@ from pathlib import Path
 import pytest
 
 from reference.sandbox import STATUSES, Budgets, SandboxResult, run_plan
-from reference.sandbox_host import CallBudgetExceeded
-from reference.sandbox_llm import PlanLLMMeter
+from reference.sandbox.host import CallBudgetExceeded
+from reference.sandbox.llm_meter import PlanLLMMeter
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -388,7 +388,7 @@ def test_the_in_process_fallback_keeps_the_interpreter_guarantees():
 
 
 def test_a_lost_fork_server_is_replaced():
-    from reference.sandbox_process import Zygote
+    from reference.sandbox.process import Zygote
     run("x = 1")
     server = Zygote.get()
     server.process.kill()
@@ -404,7 +404,7 @@ def test_plans_sharing_a_plan_process_do_not_see_each_other():
 
 
 def test_after_a_memory_heavy_plan_the_next_plan_gets_a_fresh_process_and_its_full_budget():
-    from reference.sandbox_process import Zygote
+    from reference.sandbox.process import Zygote
     heavy, _, _ = run("s = 'm' * 99000\nrows = [s + str(i) for i in range(90000)]",
                       Budgets(memory_bytes=256 << 20, steps=10**8, seconds=30))
     assert heavy.error["type"] == "MemoryBudgetExceeded" and Zygote.get().worker is None
@@ -420,7 +420,7 @@ def test_after_a_memory_heavy_plan_the_next_plan_gets_a_fresh_process_and_its_fu
     (b"\x7f\xff\xff\xff", True),  # a frame larger than the budget
 ])
 def test_garbage_from_a_plan_process_is_refused_by_the_host(data, too_big):
-    from reference.sandbox_wire import FrameReader, WireError
+    from reference.sandbox.wire import FrameReader, WireError
     with pytest.raises(WireError) as caught:
         FrameReader(1_000).feed(data)
     assert caught.value.too_big is too_big
@@ -429,15 +429,15 @@ def test_garbage_from_a_plan_process_is_refused_by_the_host(data, too_big):
 @pytest.mark.parametrize("message", [{"t": "ret", "value": {"Q": 1}}, {"t": "err", "error": ["x"]}, {"t": "boom"},
                                      {"t": "ret", "value": {"D": [[1]]}}])
 def test_malformed_replies_and_values_are_refused(message):
-    from reference.sandbox_process import decode_reply
-    from reference.sandbox_wire import WireError
+    from reference.sandbox.process import decode_reply
+    from reference.sandbox.wire import WireError
     with pytest.raises(WireError):
         decode_reply(message)
 
 
 def test_wire_values_round_trip_with_their_types():
-    from reference.sandbox_values import PlanSet
-    from reference.sandbox_wire import decode, encode
+    from reference.sandbox.values import PlanSet
+    from reference.sandbox.wire import decode, encode
     value = [(1, 2.5), {3: "x", "k": [None, True]}, PlanSet(["b", "a"]), float("inf"), 2**200]
     back = decode(json.loads(json.dumps(encode(value, 100), allow_nan=False)))
     assert back[0] == (1, 2.5) and back[1] == {3: "x", "k": [None, True]} and list(back[2]) == ["b", "a"]
@@ -449,7 +449,7 @@ def test_the_plan_process_output_capture_keeps_at_most_output_bytes():
     itself: a pipe holding far more than the budget gives exactly the budget's bytes, and reading goes on."""
     from types import SimpleNamespace
 
-    from reference.sandbox_process import _Watch
+    from reference.sandbox.process import _Watch
 
     read_end, write_end = os.pipe()
     try:

@@ -7,9 +7,9 @@ import math
 
 import pytest
 
-from llm_stub import tabletop as stub
-from llm_stub import tabletop_kitchen as kitchen_stub
-from llm_stub.tabletop_kitchen import TARGETS, read, skill
+from llm_stub.tabletop import kitchen as kitchen_stub
+from llm_stub.tabletop import model as stub
+from llm_stub.tabletop.kitchen import TARGETS, read, skill
 from reference import dahlia
 from reference.cli import main
 from reference.harness.kitchen import KitchenWorld, kitchen_env, plan_interface
@@ -142,8 +142,8 @@ def test_the_reporter_sees_only_names_and_pictures():
     assert "camera:" in view and all(word not in view for word in ('"q"', "limits", '"on"', "position"))
     env.run_oracle()
     assert _report(env, images=False) == {"success": False, "residuals": []}
-    import llm_stub.tabletop_kitchen_reporter as reporter
-    import llm_stub.tabletop_kitchen_vision as kitchen_vision
+    import llm_stub.tabletop.kitchen_reporter as reporter
+    import llm_stub.tabletop.kitchen_vision as kitchen_vision
     for module in (reporter, kitchen_vision):
         source = open(module.__file__, encoding="utf-8").read()
         assert "from worlds" not in source and "import worlds" not in source and "kitchen_tasks" not in source

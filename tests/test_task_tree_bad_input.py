@@ -2,9 +2,9 @@
 
 import pytest
 
-from reference.suites.task_tree import run_execute, run_expand
+from reference.golden.suites.task_tree import run_execute, run_expand
 from reference.task_tree import Node, TaskTreeError, add_child, construct, construct_branch, execute, expand
-from reference.tree_format import tree_from_json
+from reference.tree_json import tree_from_json
 
 
 @pytest.mark.parametrize("plans, where", [

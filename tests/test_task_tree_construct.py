@@ -2,10 +2,10 @@
 
 from hypothesis import given
 
-from reference import examples
+from reference import fig2
+from reference.golden.strategies import plan_lists
 from reference.task_tree import construct, find_match
-from reference.testing import plan_lists
-from reference.tree_format import preorder, tree_to_json
+from reference.tree_json import preorder, tree_to_json
 
 
 def paths(root):
@@ -93,7 +93,7 @@ def test_empty_plan_list_gives_a_leaf_root():
 
 
 def test_fig2_trunk_is_where_planners_agree():
-    root = construct(examples.PLANS)
+    root = construct(fig2.PLANS)
     trunk = root.first_child
     assert trunk.subtask == "Navigate(kitchen)" and trunk.next_sibling is None
     assert [c.subtask for c in trunk.children()] == ["Acquire(plate, fridge)", "Open(dishwasher)"]

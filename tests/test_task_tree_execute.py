@@ -1,10 +1,10 @@
 """TTA* Alg. 3 (execute / find_fallback / next_branch): invariants, both forms, the D2 counterexample, Fig. 2."""
 
+import pytest
 from hypothesis import given
 
-import pytest
-
-from reference import examples
+from reference import fig2
+from reference.golden.strategies import trees_with_outcomes
 from reference.task_tree import (
     Status,
     construct,
@@ -13,11 +13,10 @@ from reference.task_tree import (
     expand,
     failure_prone_types,
     find_fallback,
-    next_branch,
     leftmost_path,
+    next_branch,
 )
-from reference.testing import trees_with_outcomes
-from reference.tree_format import node_ids, preorder, tree_from_json
+from reference.tree_json import node_ids, preorder, tree_from_json
 
 
 def run(tree, outcomes, form=execute):
@@ -108,14 +107,14 @@ def test_empty_tree_succeeds_without_visits():
 
 
 def test_fig2_backtracks_past_fridge_and_cabinet_and_keeps_completed_subtasks():
-    root = construct(examples.PLANS)
-    expand(root, failure_prone_types(examples.FAILURE_PRONE_TYPES),
-           lambda t: examples.alternatives_for(t.subtask, leftmost_path(t)))
+    root = construct(fig2.PLANS)
+    expand(root, failure_prone_types(fig2.FAILURE_PRONE_TYPES),
+           lambda t: fig2.alternatives_for(t.subtask, leftmost_path(t)))
     calls = []
 
     def run_subtask(node):
         calls.append(node.subtask)
-        return examples.outcome(node.subtask)
+        return fig2.outcome(node.subtask)
 
     result = execute(root, run_subtask)
     assert result.status is Status.SUCCESS
@@ -185,3 +184,21 @@ def test_find_fallback_is_the_right_sibling():
     a = root.first_child
     assert find_fallback(a) is a.next_sibling and find_fallback(a.first_child) is None
     assert next_branch(a.first_child) is a.next_sibling and next_branch(a.next_sibling) is None
+
+
+def test_the_loop_form_carries_every_line_tag_of_the_recursive_form():
+    """Both forms of Alg. 3 are read beside the paper: each pseudo-code line the recursion implements is marked
+    in the loop too (a tag is ``l.N`` or ``l.N-M`` in a comment)."""
+    import inspect
+    import re
+
+    from reference import task_tree
+
+    def tags(function) -> set[int]:
+        comments = [line.partition("#")[2] for line in inspect.getsource(function).splitlines() if "#" in line]
+        return {n for comment in comments for first, last in re.findall(r"\bl\.(\d+)(?:-(\d+))?", comment)
+                for n in range(int(first), int(last or first) + 1)}
+
+    recursive, loop = tags(task_tree.execute), tags(task_tree.execute_loop)
+    assert {2, 4, 5, 6, 7, 9, 11, 12, 14, 15} <= recursive
+    assert recursive <= loop, sorted(recursive - loop)

@@ -2,10 +2,10 @@
 
 from hypothesis import given
 
-from reference.suites.task_tree import run_expand
+from reference.golden.strategies import FAILURE_PRONE, expansion_inputs
+from reference.golden.suites.task_tree import run_expand
 from reference.task_tree import Node, construct, expand, failure_prone_types, find_failures, subtask_type
-from reference.testing import FAILURE_PRONE, expansion_inputs
-from reference.tree_format import node_ids, preorder, tree_from_json
+from reference.tree_json import node_ids, preorder, tree_from_json
 
 
 def _expanded(data):

@@ -3,9 +3,9 @@
 import pytest
 from hypothesis import given
 
+from reference.golden.strategies import plan_lists
 from reference.task_tree import TaskTreeError, construct, find_match, leftmost_path, order_by_agreement
-from reference.testing import plan_lists
-from reference.tree_format import preorder, tree_to_json
+from reference.tree_json import preorder, tree_to_json
 
 
 def votes(plans):

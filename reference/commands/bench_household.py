@@ -214,7 +214,7 @@ def _sr_chart(args, table: list[dict], title: str) -> None:
     if not args.svg:
         return
     from reference.harness import files
-    from reference.harness.charts import grouped_bar_chart
+    from reference.pictures.charts import grouped_bar_chart
     groups = list(dict.fromkeys(f"{r['split']}/{r['difficulty']}" for r in table))
     sr = {(r["method"], f"{r['split']}/{r['difficulty']}"): r["sr"] for r in table}
     series = [(m, [sr.get((m, g)) for g in groups]) for m in dict.fromkeys(r["method"] for r in table)]
@@ -239,7 +239,7 @@ def brittleness(table: list[dict]) -> dict[str, float | None]:
 
 def _brittleness(args) -> int:
     from reference.harness import files
-    from reference.harness.charts import bar_chart
+    from reference.pictures.charts import bar_chart
 
     table = _run(args, TABLE1_METHODS, (("base", "simple"), ("base", "hard")))
     values = brittleness(table)
@@ -264,7 +264,7 @@ def slope(xs: list[float], ys: list[float]) -> float:
 
 def _scaling(args) -> int:
     from reference.harness import files
-    from reference.harness.charts import line_chart
+    from reference.pictures.charts import line_chart
 
     splits = tuple(("scaling", f"goals_{g}") for g in range(1, 7))
     table = _run(args, SCALING_METHODS, splits)

@@ -18,7 +18,7 @@ from reference import metrics
 from reference.commands import CommandError
 from reference.commands import bench_household as household_bench
 from reference.harness import files
-from reference.harness.charts import line_chart
+from reference.pictures.charts import line_chart
 
 BUDGET_METHODS = ("tta", "cot", "progprompt", "llm_mcts", "global_astar", "llm_mcts_oracle")
 SENSITIVITY_CORRELATIONS = ("independent", "episode")
@@ -99,7 +99,7 @@ def _budget(args) -> int:
 
 
 def _sensitivity(args) -> int:
-    from llm_stub.household import HORIZON_GROWTH
+    from llm_stub.household.error_model import HORIZON_GROWTH
     from reference.harness.bench_runner import METHODS
 
     household_bench._check(args)

@@ -69,7 +69,7 @@ def register_bench(bench_subparsers) -> None:
         "dahlia-calibrate", help="re-run the scripted LLM's one-time calibration on CaP, Table III",
         description="Grid search of one multiplier per seen task family on the scripted LLM's (concept, geometry) "
                     "rates so that CaP's SR on A-J is nearest DAHLIA Table III. Prints the rates to paste into "
-                    "llm_stub/tabletop.py CALIBRATED; uses CaP and A-J only (docs/llm-stub.md, tabletop card).")
+                    "llm_stub/tabletop/model.py CALIBRATED; uses CaP and A-J only (docs/llm-stub.md, tabletop card).")
     calibrate.add_argument("--seeds", type=files.int_arg, default=50, help="seeds per task (default 50)")
     calibrate.set_defaults(handler=_calibrate)
 
@@ -185,7 +185,7 @@ def _bench(args) -> int:
                                text_only=args.llm_text_only)  # noqa: E731
     rates = bench_rates(tasks, variants, args.seeds, lambda line: print(line, file=sys.stderr), factory)
     if args.svg:
-        from reference.harness.charts import grouped_bar_chart
+        from reference.pictures.charts import grouped_bar_chart
         series = []
         for v in variants:
             series += [(f"{v} (ours)", [rates[v][t] for t in tasks]),
@@ -214,7 +214,7 @@ def _calibrate(args) -> int:
     if args.seeds < 1:
         raise CommandError(f"--seeds must be at least 1, got {args.seeds}")
     from llm_stub import tabletop as stub
-    from llm_stub.tabletop_tasks import family_of
+    from llm_stub.tabletop.tasks import family_of
     from reference.harness.llms import CheckedLLM
     chosen = {}
     for i, task in enumerate(TABLE3):

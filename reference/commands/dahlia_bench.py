@@ -32,7 +32,7 @@ def register_bench(bench_subparsers) -> None:
     cal = bench_subparsers.add_parser(
         "dahlia-reporter-calibrate", help="the reporter's one calibration: its tolerance, on A-J only",
         description="Verdict accuracy on planner-only episodes of A-J for each tolerance of the grid; prints the "
-                    "best (to set llm_stub/tabletop_reporter.py TOLERANCE).")
+                    "best (to set llm_stub/tabletop/reporter.py TOLERANCE).")
     cal.add_argument("--seeds", type=int, default=20, help="seeds per task (default 20)")
     cal.set_defaults(handler=_calibrate)
     sweep = bench_subparsers.add_parser(

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from reference import examples
+from reference import fig2
 from reference.harness import files
 from reference.task_tree import (
     Status,
@@ -16,7 +16,8 @@ from reference.task_tree import (
     find_failures,
     leftmost_path,
 )
-from reference.tree_format import node_ids, render_ascii, render_dot, tree_to_json
+from reference.pictures.tree import render_ascii, render_dot
+from reference.tree_json import node_ids, tree_to_json
 
 
 # A hard Base task on which the scripted LLM's first guess of where the wine glass is fails and the tree
@@ -53,7 +54,7 @@ def _episode(args) -> int:
     from llm_stub.household import ScriptedHouseholdLLM
     from reference.commands.tta import account, check_outputs, describe, run_episode, write_tree_svg
     from reference.harness.llms import build_llm
-    from reference.tree_format import tree_from_json
+    from reference.tree_json import tree_from_json
 
     check_outputs(args)
     llm = build_llm(args, ScriptedHouseholdLLM)
@@ -85,43 +86,43 @@ def _episode_label(node_id: str, node, order: dict) -> str:
 def _fig2(args) -> int:
     from reference.commands.tta import check_outputs
     check_outputs(args)
-    root = construct(examples.PLANS)  # Alg. 1
+    root = construct(fig2.PLANS)  # Alg. 1
     constructed = tree_to_json(root)
-    is_failure_prone = failure_prone_types(examples.FAILURE_PRONE_TYPES)
+    is_failure_prone = failure_prone_types(fig2.FAILURE_PRONE_TYPES)
     targets: list = []
     find_failures(root, targets, is_failure_prone)
     original = {id(node) for _, node in _walk(root)}
     target_ids = [node_ids(root)[id(t)] for t in targets]  # ids on the constructed tree, as in the vectors
-    expand(root, is_failure_prone, lambda t: examples.alternatives_for(t.subtask, leftmost_path(t)))  # Alg. 2
-    result = execute(root, lambda node: examples.outcome(node.subtask))  # Alg. 3
+    expand(root, is_failure_prone, lambda t: fig2.alternatives_for(t.subtask, leftmost_path(t)))  # Alg. 2
+    result = execute(root, lambda node: fig2.outcome(node.subtask))  # Alg. 3
     ids = node_ids(root)
     order = {id(node): (i + 1, ok) for i, (node, ok) in enumerate(zip(result.visits, result.outcomes))}
 
     if args.dot:
         files.atomic_write_text(args.dot, render_dot(root, lambda node_id, node: _dot_label(node, order)))
     if args.svg:
-        from reference.tree_svg import render_tree_svg
+        from reference.pictures.tree import render_tree_svg
         visits = {ids[id(node)]: (number, ok) for node_id, node in _walk(root) if id(node) in order
                   for number, ok in [order[id(node)]]}
         inserted = {id(node) for _, node in _walk(root)} - original
-        files.atomic_write_text(args.svg, render_tree_svg(root, f"TTA* Fig. 2: {examples.TASK}", visits,
+        files.atomic_write_text(args.svg, render_tree_svg(root, f"TTA* Fig. 2: {fig2.TASK}", visits,
                                                           _paths_except(root, inserted)))
     if args.json:
         print(json.dumps({
-            "task": examples.TASK, "plans": examples.PLANS, "constructed": constructed,
+            "task": fig2.TASK, "plans": fig2.PLANS, "constructed": constructed,
             "targets": target_ids, "expanded": tree_to_json(root),
             "visits": [ids[id(n)] for n in result.visits], "outcomes": result.outcomes,
             "status": result.status.value,
         }, indent=2, sort_keys=True))
         return 0
 
-    print(f"Task: {examples.TASK}\n")
+    print(f"Task: {fig2.TASK}\n")
     print("Plan proposals (three planners):")
-    for i, plan in enumerate(examples.PLANS, start=1):
+    for i, plan in enumerate(fig2.PLANS, start=1):
         print(f"  {i}. " + " -> ".join(plan))
     print("\nTask tree (Alg. 1: identical prefixes merged):")
-    print(render_ascii(construct(examples.PLANS)))
-    print(f"Failure-prone nodes (type {', '.join(examples.FAILURE_PRONE_TYPES)}; ids on the tree above, before "
+    print(render_ascii(construct(fig2.PLANS)))
+    print(f"Failure-prone nodes (type {', '.join(fig2.FAILURE_PRONE_TYPES)}; ids on the tree above, before "
           "insertion shifts its siblings): "
           + ", ".join(f"[{i}] {t.subtask}" for t, i in zip(targets, target_ids)))
     print("\nExpanded and executed tree (Alg. 2 + Alg. 3; [node id], visit number and outcome; + marks an inserted "
@@ -131,14 +132,14 @@ def _fig2(args) -> int:
     for i, (node, ok) in enumerate(zip(result.visits, result.outcomes), start=1):
         print(f"  visit {i:2d}: [{ids[id(node)]}] {'ok  ' if ok else 'FAIL'} {node.subtask}")
     print(f"\nStatus: {result.status.value}" + (
-        f" (the plate was on the {examples.PLATE_LOCATION}; completed subtasks were kept across backtracks)"
+        f" (the plate was on the {fig2.PLATE_LOCATION}; completed subtasks were kept across backtracks)"
         if result.status is Status.SUCCESS else ""))
     return 0
 
 
 def _paths_except(root, excluded: set) -> set[tuple]:
     """Subtask paths of the nodes not in ``excluded`` (ids of inserted nodes): the constructed tree's paths."""
-    from reference.tree_svg import subtask_paths
+    from reference.pictures.tree import subtask_paths
     paths, stack = set(), [((), root)]
     while stack:
         path, node = stack.pop()

@@ -6,8 +6,9 @@ import json
 import sys
 from pathlib import Path
 
-from reference import golden, golden_tools
+from reference import golden
 from reference.commands import CommandError
+from reference.golden import tools as golden_tools
 from reference.harness import files
 
 

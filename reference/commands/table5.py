@@ -99,7 +99,7 @@ def _table5(args) -> int:
     rates = table5_rates(tasks, args.seeds, progress, factory)
     factory.check()
     if args.svg:
-        from reference.harness.charts import grouped_bar_chart
+        from reference.pictures.charts import grouped_bar_chart
         cells = {task: cell for suite in rates.values() for task, cell in suite.items()}
         names = list(cells)
         series = [(f"{v} (ours)", [cells[t][k] for t in names]) for k, v in VARIANTS.items()]

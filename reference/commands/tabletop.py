@@ -111,7 +111,7 @@ def write_render(out, make_env, title: str) -> None:
     """The PNG at ``out`` (what the reporter sees) and a labelled SVG beside it (for people)."""
     from pathlib import Path
 
-    from reference.scene_svg import render_scene_svg
+    from reference.pictures.scene import render_scene_svg
 
     out = Path(out)
     if out.suffix.lower() == ".svg":

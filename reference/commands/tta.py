@@ -120,9 +120,9 @@ def _tta(args) -> int:
 
 
 def write_tree_svg(path, summary: dict, title: str) -> None:
+    from reference.pictures.tree import render_tree_svg, subtask_paths
     from reference.task_tree import construct
-    from reference.tree_format import tree_from_json
-    from reference.tree_svg import render_tree_svg, subtask_paths
+    from reference.tree_json import tree_from_json
 
     visits = {v["id"]: (i + 1, v["ok"]) for i, v in enumerate(summary["visits"])}
     root = tree_from_json(summary["tree"])
@@ -136,7 +136,8 @@ def describe(summary: dict, result) -> str:
 
     Nodes are named by one scheme throughout: their id in brackets (``[0.1]`` = second child of the
     first child of the root); the visit number says when Alg. 3 entered them."""
-    from reference.tree_format import render_ascii, tree_from_json
+    from reference.pictures.tree import render_ascii
+    from reference.tree_json import tree_from_json
 
     order = {v["id"]: (i + 1, v["ok"]) for i, v in enumerate(summary["visits"])}
     root = tree_from_json(summary["tree"])

@@ -58,7 +58,7 @@ class TabletopWorld:
             self.shots += 1
             episode, moment = (self.shots + 1) // 2, ("before" if self.shots % 2 else "after")
             (self.render_dir / f"episode-{episode}-{moment}.png").write_bytes(self.env.render_png())
-            from reference.scene_svg import render_scene_svg  # the same view labelled, for people
+            from reference.pictures.scene import render_scene_svg  # the same view labelled, for people
             (self.render_dir / f"episode-{episode}-{moment}.svg").write_text(render_scene_svg(
                 self.env.scene()["objects"], self.env.instruction, f"episode {episode}, {moment}"), encoding="utf-8")
 

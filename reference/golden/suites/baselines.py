@@ -1,0 +1,102 @@
+"""Golden suites baselines.cot, baselines.progprompt, baselines.llm_mcts, baselines.llm_mcts_oracle: whole
+baseline episodes (TTA* Sec. IV-B).
+
+Each input carries the goal, the seed, the method's configuration, the per-task budget, and the
+LLM and world transcripts (`reference.harness.transcripts`) recorded from the household world
+with the scripted LLM, so a port replays an episode without our stub or world; LLM-MCTS's input
+also carries its belief-world transcript (`reference.harness.belief_transcripts`). Fields:
+fixtures/golden/README.md ("Baselines of TTA* Table I").
+"""
+
+from __future__ import annotations
+
+from reference.baselines.cot import CoTConfig, run_cot
+from reference.baselines.episode import Budget
+from reference.baselines.llm_mcts import MCTSConfig as BeliefMCTSConfig
+from reference.baselines.llm_mcts import run_llm_mcts
+from reference.baselines.llm_mcts_oracle import MCTSConfig, run_llm_mcts_oracle
+from reference.baselines.progprompt import ProgPromptConfig, run_progprompt
+from reference.golden.vectors import Case, Suite
+from reference.harness.belief_transcripts import TranscriptSimulator
+from reference.harness.transcripts import TranscriptError, TranscriptWorld, transcript_llm
+from reference.llm import LLMError
+
+TOLERANCE = {"abs": 1e-9}
+METHODS = {
+    "cot": (run_cot, CoTConfig, ("Wei et al. 2022; TTA* Sec. IV-B",
+                                 "When execution fails, CoT regenerates the full plan")),
+    "progprompt": (run_progprompt, ProgPromptConfig, ("Singh et al. 2023; TTA* Sec. IV-B",
+                                                      "ProgPrompt replans from the failure point.")),
+    "llm_mcts": (run_llm_mcts, BeliefMCTSConfig, ("Zhao et al. 2023 Sec. 4; TTA* Sec. IV-B",
+                                                  "LLM-MCTS, a tree-search-based method, also performs holistic replanning.")),
+    "llm_mcts_oracle": (run_llm_mcts_oracle, MCTSConfig, ("Zhao et al. 2023; TTA* Sec. IV-B",
+                                            "LLM-MCTS, a tree-search-based method, also performs holistic replanning.")),
+}
+EXPECTED = ("success", "gcr", "exec", "actions", "tried", "valid", "llm_calls", "expansions", "reason", "trace",
+            "final_state")
+SIMULATED = ("llm_mcts",)  # methods that simulate on belief worlds: their input carries a `belief` transcript
+TASKS = [("base", "simple", 0), ("base", "simple", 7), ("base", "hard", 1), ("base", "hard", 20),
+         ("novel_object", "simple", 2), ("novel_scene", "hard", 3), ("novel_task", "hard", 0),
+         ("novel_composition", "hard", 1)]
+
+
+def runner(method: str):
+    run, config_type, _ = METHODS[method]
+
+    def run_case(data: dict) -> dict:
+        try:
+            config, budget = config_type(**data["config"]), Budget(**data["budget"])
+        except (KeyError, TypeError) as exc:
+            raise TranscriptError(f"config or budget: malformed ({exc})") from None
+        extra = {"simulator": TranscriptSimulator(data.get("belief"))} if method in SIMULATED else {}
+        result = run(data["goal"], TranscriptWorld(data["world"]), 0, transcript_llm(data["llm"]), data["seed"],
+                     config, budget, **extra)
+        return {key: result[key] for key in EXPECTED}
+    return run_case
+
+
+def record(method: str, split: str, difficulty: str, index: int) -> tuple[dict, dict]:
+    """One episode of ``method`` on a household task with the scripted LLM, as a case input."""
+    from llm_stub.household import ScriptedHouseholdLLM
+    from reference.harness import household
+    from reference.harness.belief_transcripts import RecordingSimulator
+    from reference.harness.belief_world import BeliefSimulator
+    from reference.harness.transcripts import RecordingLLM, RecordingWorld
+
+    run, config_type, _ = METHODS[method]
+    task_record = household.task(split, difficulty, index)
+    agent_world, start = household.agent_world(task_record)
+    world, llm = RecordingWorld(agent_world, start), RecordingLLM(ScriptedHouseholdLLM())
+    config, budget = config_type(), Budget()
+    simulator = RecordingSimulator(BeliefSimulator()) if method in SIMULATED else None
+    run(task_record["goal_text"], world, start, llm, 0, config, budget, **({"simulator": simulator} if simulator else {}))
+    data = {"goal": task_record["goal_text"], "seed": 0, "config": config.as_dict(), "budget": budget.as_dict(),
+            "llm": llm.calls, "world": world.transcript}
+    if simulator:  # the worlds the agent sampled from its belief, so a port replays them without our simulator
+        data["belief"] = simulator.transcript
+    return task_record, data
+
+
+def cases(method: str):
+    def make() -> list[Case]:
+        _, _, (ref, quote) = METHODS[method]
+        out = []
+        for split, difficulty, index in TASKS:
+            task_record, data = record(method, split, difficulty, index)
+            out.append(Case(f"{split}-{difficulty}-{index:04d}", f"{method} on {task_record['id']}", ref, quote, data))
+        return out
+    return make
+
+
+def generator(method: str):
+    """Random valid inputs: a fresh recorded episode on a random task of the recorded pools."""
+    def generate(rng) -> dict:
+        from reference.harness import household
+
+        split, difficulty = rng.choice(sorted({(s, d) for s, d, _ in TASKS}))
+        return record(method, split, difficulty, rng.randrange(len(household.tasks(split, difficulty))))[1]
+    return generate
+
+
+ERRORS = (TranscriptError, LLMError, KeyError, TypeError)
+SUITES = [Suite(f"baselines.{m}", runner(m), cases(m), ERRORS, TOLERANCE, generate=generator(m)) for m in METHODS]

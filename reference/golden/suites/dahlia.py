@@ -1,0 +1,343 @@
+"""Golden suites dahlia.prompt, sandbox.verdict and dahlia.episode (DAHLIA Sec. III, Appendix A).
+
+World and LLM are transcripts inside each case's input (`_dahlia_replay`), so a port
+replays them without our stub or our tabletop; fixtures/golden/README.md, "DAHLIA suites" documents the fields.
+"""
+
+from __future__ import annotations
+
+import inspect
+
+from reference import dahlia, dahlia_prompts as prompts
+from reference.dahlia_examples import CURRICULUM
+from reference.golden.vectors import Case, Suite
+from reference.sandbox import Budgets, run_plan
+from reference.golden.suites._dahlia_replay import (RecordingAPI, RecordingLLM, RecordingWorld, ReplayAPI,
+                                                    ReplayLLM, ReplayWorld)
+
+PROMPT_SPEC = ("DAHLIA Appendix A", "The planner prompt is basically structured as below")
+VERDICT_SPEC = ("DAHLIA Sec. III-B.1", "A generated plan is considered valid only if it calls these APIs with "
+                "correct argument types and returns code in the prescribed format.")
+EPISODE_SPEC = ("DAHLIA Sec. III-A, III-D", "The overall planner-reporter interaction iterates until the reporter "
+                "confirms task completion, forming a task-level episodic feedback loop")
+
+
+class DahliaInputError(ValueError):
+    pass
+
+
+def _need(data: dict, *names: str) -> list:
+    missing = [n for n in names if n not in data]
+    if missing:
+        raise DahliaInputError(f"missing field {missing[0]!r}")
+    return [data[n] for n in names]
+
+
+def _docs(data: dict, field: str = "api_docs") -> dict[str, str]:
+    (docs,) = _need(data, field)
+    if not isinstance(docs, dict) or not all(isinstance(k, str) and isinstance(v, str) for k, v in docs.items()):
+        raise DahliaInputError(f"{field}: expected an object of name -> docstring")
+    return docs
+
+
+# --------------------------------------------------------------------------- dahlia.prompt
+
+
+def run_prompt(data: dict) -> dict:
+    (kind,) = _need(data, "kind")
+    if kind in ("planner", "cap"):
+        examples, objects, instruction = _need(data, "examples", "objects", "instruction")
+        doc = prompts.explain_all(_docs(data))
+        pairs = [(str(t), str(x)) for t, x in examples]
+        if kind == "cap":
+            return {"text": prompts.cap_prompt(doc, pairs, objects, instruction)}
+        return {"text": prompts.planner_prompt(doc, pairs, objects, instruction, data.get("feedback", []),
+                                               str(data.get("previous_code", "")), bool(data.get("cot", True)))}
+    if kind == "reporter":
+        examples, instruction, code, execution, before, after = _need(
+            data, "examples", "instruction", "code", "execution", "before", "after")
+        return {"text": prompts.reporter_prompt(prompts.explain_all(_docs(data)), [(str(t), str(x)) for t, x in examples],
+                                                instruction, code, execution, dahlia.observation_text(before),
+                                                dahlia.observation_text(after), bool(data.get("cot", True)))}
+    if kind == "parse_obj_name":
+        return {"text": prompts.parse_obj_name_prompt(*_need(data, "dsc", "ctxt"))}
+    if kind == "parse_position":
+        return {"text": prompts.parse_position_prompt(*_need(data, "dsc", "frame_doc"))}
+    if kind == "parse_function":
+        name, usage = _need(data, "name", "usage")
+        return {"text": prompts.parse_function_prompt(name, usage, prompts.explain_all(_docs(data)))}
+    if kind == "parse_completion":
+        return {"text": prompts.parse_completion_prompt(*_need(data, "dsc", "ctxt"))}
+    raise DahliaInputError(f"kind: unknown prompt kind {kind!r}")
+
+
+def _scene(task: str, seed: int):
+    from reference.harness.tabletop import TabletopWorld, plan_interface, tabletop_env
+    env = tabletop_env(task, seed)
+    return env, TabletopWorld(env), plan_interface(env.api)
+
+
+def _all_docs(interface) -> dict[str, str]:
+    lmps = dahlia.LMPs(None, interface, 0).callables()
+    return {name: inspect.getdoc(fn) or "" for name, fn in {**interface.callables, **lmps}.items()}
+
+
+def prompt_cases() -> list[Case]:
+    env, world, interface = _scene("A", 2)
+    docs = _all_docs(interface)
+    names, instruction = world.object_names(), world.instruction
+    cases = []
+    for variant in (dahlia.FULL, dahlia.RANDOM):
+        examples = [list(p) for p in dahlia.arrange_examples(CURRICULUM, variant, 2)]
+        cases.append(Case(f"planner-{variant.name}", f"planner prompt, {variant.name} examples", *PROMPT_SPEC,
+                          {"kind": "planner", "api_docs": docs, "examples": examples, "objects": names,
+                           "instruction": instruction, "feedback": [], "cot": variant.cot}))
+    examples = [list(p) for p in dahlia.arrange_examples(CURRICULUM, dahlia.FULL, 2)]
+    feedback = ["episode 1: the plan stopped (error) with NameError at line 3: name 'stack' is not defined",
+                "episode 1: a small orange block with obj_id 5 at (0.498, -0.084, 0.020) is not yet stacked on "
+                "orange zone with obj_id 1."]
+    cases.append(Case("planner-with-feedback", "planner prompt carrying the reporter's feedback",
+                      "DAHLIA Sec. III-D", "structured feedback is provided to guide the generation of a revised plan "
+                      "in the next episode", {"kind": "planner", "api_docs": docs, "examples": examples,
+                                              "objects": names, "instruction": instruction, "feedback": feedback,
+                                              "previous_code": "stack(blocks, 'orange zone with obj_id 1')\n"}))
+    cap_examples = [list(p) for p in dahlia.arrange_examples(CURRICULUM, dahlia.CAP, 2)]
+    cases.append(Case("cap", "CaP-style prompt", "DAHLIA Sec. IV", "By introducing randomly ordered in-context "
+                      "examples from the original task pool (Fig. 3 A-J) into CaP",
+                      {"kind": "cap", "api_docs": docs, "examples": cap_examples, "objects": names,
+                       "instruction": instruction}))
+    view = world.observe()
+    cases.append(Case("reporter", "reporter prompt with paired observations", "DAHLIA Sec. III-D, Appendix A",
+                      "the reporter receives (i) the task instruction, (ii) the current execution task plan generated "
+                      "by the planner, and (iii) paired RGB-D observations",
+                      {"kind": "reporter", "api_docs": docs, "examples": examples, "instruction": instruction,
+                       "code": "put_first_on_second('small red block with obj_id 3', 'orange zone with obj_id 1')\n",
+                       "execution": "status ok; 1 actions", "before": view, "after": view}))
+    ctxt = f"objects = {names}"
+    lmp = ("DAHLIA Table II", "Each performs a narrowly scoped transformation")
+    cases += [
+        Case("lmp-parse-obj-name", "parse_obj_name prompt", *lmp,
+             {"kind": "parse_obj_name", "dsc": "movable blocks, return result as list of object names", "ctxt": ctxt}),
+        Case("lmp-parse-position", "parse_position prompt", *lmp,
+             {"kind": "parse_position", "dsc": "the top left area as [x_min, y_min, x_max, y_max]",
+              "frame_doc": interface.frame_doc}),
+        Case("lmp-parse-function", "parse_function prompt", *lmp,
+             {"kind": "parse_function", "name": "stack_blocks", "usage": "stack_blocks(blocks, zone)",
+              "api_docs": docs}),
+        Case("lmp-parse-completion", "parse_completion prompt", *lmp,
+             {"kind": "parse_completion", "dsc": instruction, "ctxt": ctxt}),
+    ]
+    return cases
+
+
+# --------------------------------------------------------------------------- sandbox.verdict
+
+
+def _budgets(data: dict) -> Budgets:
+    raw = data.get("budgets", {})
+    if not isinstance(raw, dict):
+        raise DahliaInputError("budgets: expected an object")
+    try:
+        return Budgets(**{k: v for k, v in raw.items() if k != "seconds"})
+    except TypeError as exc:
+        raise DahliaInputError(f"budgets: {exc}") from None
+
+
+def _verdict(outcome) -> dict:
+    error = None if outcome.error is None else {"type": outcome.error["type"], "line": outcome.error["line"]}
+    return {"status": outcome.status, "error": error, "actions": outcome.actions, "printed": outcome.printed}
+
+
+def run_verdict(data: dict) -> dict:
+    """{"code", "api": [names], "action_names", "transcript", "budgets"} -> status, error (type, line), actions."""
+    code, names, actions, transcript = _need(data, "code", "api", "action_names", "transcript")
+    if not isinstance(code, str) or not isinstance(transcript, list):
+        raise DahliaInputError("code must be a string and transcript a list")
+    api = ReplayAPI(list(names), {}, transcript)
+    outcome = run_plan(code, api.callables(), set(actions), _budgets(data), api.error_types())
+    return _verdict(outcome)
+
+
+VERDICT_PLANS = [
+    ("stack-two-blocks", "two puts build a stack",
+     "put_first_on_second('small red block with obj_id 3', 'orange zone with obj_id 1')\n"
+     "put_first_on_second('small orange block with obj_id 5', 'small red block with obj_id 3')\n"),
+    ("effects-before-an-error-stay", "an error after moves keeps the moves in the log",
+     "for n in ['small red block with obj_id 3', 'small orange block with obj_id 5']:\n"
+     "    put_first_on_second(n, get_random_free_pos(targ=None))\nx = {}['missing']\n"),
+    ("api-error-ghost", "an unknown object is a typed API error with its line",
+     "names = get_obj_names()\npos = get_obj_pos('ghost block')\n"),
+    ("api-error-caught", "a plan may catch the API's typed error and go on",
+     "try:\n    get_obj_pos('ghost block')\nexcept Exception as e:\n    print(e)\n"
+     "put_first_on_second('small red block with obj_id 3', 'orange zone with obj_id 1')\n"),
+    ("hidden-object-unknown", "an object under a cloth is not visible to the API",
+     "put_first_on_second('small yellow block with obj_id 4', 'orange zone with obj_id 1')\n"),
+    ("uncover-then-use", "moving the cloth uncovers the block beneath",
+     "put_first_on_second('gray cloth with obj_id 6', get_random_free_pos(targ=None))\n"
+     "put_first_on_second('small yellow block with obj_id 4', 'orange zone with obj_id 1')\n"),
+    ("rejected-import", "imports are rejected before running", "import os\nput_first_on_second('a', 'b')\n"),
+    ("rejected-dunder", "dunder attributes are rejected", "x = ().__class__\n"),
+    ("rejected-format", "str.format is rejected", "x = '{0}'.format(1)\n"),
+    ("rejected-syntax", "a syntax error is rejected with its line", "for n in get_obj_names()\n    print(n)\n"),
+    ("rejected-rebinding-api", "rebinding an API name is rejected", "put_first_on_second = print\n"),
+    ("name-error-line", "an undefined name is a NameError with its line", "x = 1\ny = stack_blocks(x)\n"),
+    ("step-budget", "an endless loop exceeds the step budget", "while True:\n    pass\n"),
+    ("action-budget", "too many actions exceed the action budget",
+     "for i in range(300):\n    put_first_on_second('small red block with obj_id 3', 'orange zone with obj_id 1')\n"),
+]
+
+
+def verdict_cases() -> list[Case]:
+    cases = []
+    for name, description, code in VERDICT_PLANS:
+        env, world, interface = _scene("A", 2)
+        recorder = RecordingAPI(dict(interface.callables))
+        run_plan(code, recorder.callables(), set(interface.action_names), Budgets(), interface.error_types)
+        cases.append(Case(name, description, *VERDICT_SPEC,
+                          {"code": code, "api": sorted(interface.callables), "action_names": sorted(interface.action_names),
+                           "transcript": recorder.transcript, "budgets": {"steps": Budgets().steps,
+                                                                          "actions": Budgets().actions}}))
+    return cases
+
+
+# --------------------------------------------------------------------------- dahlia.episode
+
+
+def _variant(data) -> dahlia.Variant:
+    if not isinstance(data, dict):
+        raise DahliaInputError("variant: expected an object")
+    try:
+        lmps = tuple(str(n) for n in data.get("lmps", dahlia.Variant.lmps))
+        return dahlia.Variant(str(data["name"]), bool(data["closed_loop"]), bool(data["ordered"]), bool(data["cot"]),
+                              str(data["style"]), lmps)
+    except KeyError as exc:
+        raise DahliaInputError(f"variant: missing field {exc}") from None
+
+
+def run_episode(data: dict) -> dict:
+    variant, config, examples, instruction, world, llm = _need(
+        data, "variant", "config", "examples", "instruction", "world", "llm")
+    docs = _docs(data)
+    api = ReplayAPI(sorted(docs), docs, world["api"])
+    interface = dahlia.PlanInterface(api.callables(), frozenset(_need(data, "action_names")[0]), api.error_types(),
+                                     str(data.get("frame_doc", "")))
+    replay_llm = ReplayLLM(llm)
+    cfg = dahlia.Config(max_episodes=int(config["max_episodes"]), function_depth=int(config["function_depth"]),
+                        seed=int(config["seed"]))
+    result = dahlia.run_dahlia(ReplayWorld(instruction, world["object_names"], world["views"],
+                                                       world.get("images", [])), interface, replay_llm,
+                               _variant(variant), cfg, arranged=[(str(t), str(x)) for t, x in examples])
+    episodes = []
+    for e in result.episodes:
+        episodes.append({"code": e.code, "helpers": e.helpers, "status": e.status,
+                         "error": None if e.error is None else {"type": e.error["type"], "line": e.error["line"]},
+                         "actions": e.actions, "report": e.report, "feedback": e.feedback})
+    return {"episodes": episodes, "reported_success": result.reported_success, "requests": replay_llm.digests}
+
+
+EPISODE_RUNS = [("A", 2, "full"), ("A", 2, "cap"), ("J", 0, "full"), ("E", 2, "random"), ("B", 0, "planner-only"),
+                ("G3", 1, "full"), ("G6", 3, "full"), ("H", 0, "full")]
+
+
+class _Scripted:
+    """A fixed answer per purpose, in order; the scripted stub answers the rest (bad-LLM-output cases)."""
+
+    def __init__(self, answers: dict[str, list[str]]) -> None:
+        from llm_stub.tabletop import ScriptedTabletopLLM
+        self.answers, self.stub = {k: list(v) for k, v in answers.items()}, ScriptedTabletopLLM()
+
+    def complete(self, request):
+        from reference.llm import LLMResponse
+        queue = self.answers.get(request.purpose)
+        return LLMResponse((queue.pop(0),)) if queue else self.stub.complete(request)
+
+
+# Hand-written LLM output: a hostile plan, then a plan calling a missing helper; a reporter that rambles.
+BAD_OUTPUT_RUNS = [
+    ("hostile-plan-then-helper", "a hostile plan is a failed episode, the next needs parse_function", "A", 2,
+     {"code_plan": ["getattr((), chr(95) * 2 + 'class' + chr(95) * 2)\n",
+                    "```python\nstack_blocks([n for n in get_obj_names() if ' block ' in n], "
+                    "'orange zone with obj_id 1')\n```"]}),
+    ("unreadable-reporter", "an unreadable reporter answer means another episode", "H", 0,
+     {"report": ["The blocks look fine, I think."]}),
+]
+
+
+def _record(task: str, seed: int, variant: dahlia.Variant, llm) -> dict:
+    env, world, interface = _scene(task, seed)
+    recorder_api = RecordingAPI(dict(interface.callables))
+    recording_world = RecordingWorld(world)
+    recording_llm = RecordingLLM(llm)
+    config = dahlia.Config(seed=seed)
+    arranged = dahlia.arrange_examples(CURRICULUM, variant, seed)
+    docs = {name: inspect.getdoc(fn) or "" for name, fn in interface.callables.items()}
+    dahlia.run_dahlia(recording_world, dahlia.PlanInterface(recorder_api.callables(), interface.action_names,
+                                                            interface.error_types, interface.frame_doc),
+                      recording_llm, variant, config, arranged=arranged)
+    return {"variant": {"name": variant.name, "closed_loop": variant.closed_loop, "ordered": variant.ordered,
+                        "cot": variant.cot, "style": variant.style, "lmps": list(variant.lmps)},
+            "config": {"max_episodes": config.max_episodes, "function_depth": config.function_depth, "seed": seed},
+            "examples": [list(p) for p in arranged], "api_docs": docs, "action_names": sorted(interface.action_names),
+            "frame_doc": interface.frame_doc, "instruction": world.instruction,
+            "world": {"object_names": recording_world.names, "views": recording_world.views,
+                      "images": recording_world.snapshots,
+                      "api": recorder_api.transcript},
+            "llm": recording_llm.transcript}
+
+
+def episode_cases() -> list[Case]:
+    from llm_stub.tabletop import ScriptedTabletopLLM
+    cases = [Case(f"{task.lower()}-{seed}-{name}", f"task {task} seed {seed}, {name}", *EPISODE_SPEC,
+                  _record(task, seed, dahlia.VARIANTS[name], ScriptedTabletopLLM()))
+             for task, seed, name in EPISODE_RUNS]
+    cases += [Case(case, description, "DAHLIA Sec. III-D", "such errors manifest as additional planning iterations "
+                   "rather than unsafe control behavior", _record(task, seed, dahlia.FULL, _Scripted(answers)))
+              for case, description, task, seed, answers in BAD_OUTPUT_RUNS]
+    return cases
+
+
+# --------------------------------------------------------------------------- random valid inputs (lhref golden gen)
+
+_WORDS = ["stack", "the", "red", "block", "on", "blue", "bowl", "zone", "put", "all", "Küche", "(0.5, 0.2)", "\n"]
+
+
+def _words(rng, most: int) -> str:
+    return " ".join(rng.choice(_WORDS) for _ in range(rng.randint(1, most)))
+
+
+def generate_prompt(rng) -> dict:
+    """A recorded prompt input with its free texts replaced by random ones (any text is a valid field)."""
+    data = dict(rng.choice(prompt_cases()).input)
+    for name in ("instruction", "dsc", "ctxt", "usage"):
+        if name in data:
+            data[name] = _words(rng, 12)
+    if "feedback" in data:
+        data["feedback"] = [_words(rng, 20) for _ in range(rng.randint(0, 3))]
+    return data
+
+
+def generate_verdict(rng) -> dict:
+    """A plan made of random lines of the recorded plans, run against a fresh scene and recorded."""
+    lines = [line for _, _, code in VERDICT_PLANS for line in code.splitlines() if line.strip()]
+    code = "\n".join(rng.choice(lines) for _ in range(rng.randint(1, 6))) + "\n"
+    env, world, interface = _scene("A", 2)
+    recorder = RecordingAPI(dict(interface.callables))
+    run_plan(code, recorder.callables(), set(interface.action_names), Budgets(), interface.error_types)
+    return {"code": code, "api": sorted(interface.callables), "action_names": sorted(interface.action_names),
+            "transcript": recorder.transcript, "budgets": {"steps": Budgets().steps, "actions": Budgets().actions}}
+
+
+def generate_episode(rng) -> dict:
+    """A fresh recorded episode: a task and seed of the recorded runs, any variant, the scripted LLM."""
+    from llm_stub.tabletop import ScriptedTabletopLLM
+
+    task = rng.choice(sorted({task for task, _, _ in EPISODE_RUNS}))
+    return _record(task, rng.randint(0, 4), dahlia.VARIANTS[rng.choice(sorted(dahlia.VARIANTS))], ScriptedTabletopLLM())
+
+
+ERRORS = (DahliaInputError, KeyError, TypeError, ValueError)
+SUITES = [
+    Suite("dahlia.prompt", run_prompt, prompt_cases, ERRORS, generate=generate_prompt),
+    Suite("sandbox.verdict", run_verdict, verdict_cases, ERRORS, generate=generate_verdict),
+    Suite("dahlia.episode", run_episode, episode_cases, ERRORS, generate=generate_episode),
+]

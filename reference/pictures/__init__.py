@@ -1,0 +1,7 @@
+"""Pictures for people, as SVG written with the standard library (docs/index.md, "Pictures").
+
+    svg.py     the primitives: a canvas, text widths, the palette
+    tree.py    the executed task tree (SVG), and its ASCII and Graphviz DOT forms
+    scene.py   a labelled top-down tabletop or kitchen scene
+    charts.py  the benchmarks' bar and line charts
+"""

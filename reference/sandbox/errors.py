@@ -1,0 +1,24 @@
+"""What ends or unwinds a plan: its own errors, which it may catch, and budget errors, which it cannot."""
+
+from __future__ import annotations
+
+MESSAGE_CHARS = 500  # a PlanError's message is cut to this (a KeyError of a huge key stays one short line)
+
+
+class BudgetExceeded(BaseException):
+    """A budget ran out. Derives from BaseException so no handler of the interpreter's own can swallow it."""
+
+    def __init__(self, kind: str, message: str, line: int | None) -> None:
+        super().__init__(message)
+        self.kind, self.line = kind, line
+
+
+class PlanError(Exception):
+    """An error of the plan: what Python would have raised, as (type name, message, line)."""
+
+    def __init__(self, type_name: str, message: str, line: int | None, exception_type: type | None = None) -> None:
+        if len(message) > MESSAGE_CHARS:
+            message = message[:MESSAGE_CHARS - 3] + "..."
+        super().__init__(message)
+        self.type_name, self.message, self.line = type_name, message, line
+        self.exception_type = exception_type or Exception

@@ -1,0 +1,72 @@
+"""`run_plan`: check a plan, run it in its own process (or, as the fallback, in this one), and say what
+happened as a `SandboxResult` (DAHLIA Sec. III-C; docs/sandbox.md)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import asdict, dataclass, field
+
+from reference.sandbox import process
+from reference.sandbox.budgets import Budgets
+from reference.sandbox.checker import EXCEPTIONS, PlanRejected, check_plan, plan_builtins
+from reference.sandbox.host import CallHost
+
+STATUSES = ("ok", "rejected", "error", "budget_exceeded")
+
+
+@dataclass
+class SandboxResult:
+    status: str  # "ok" | "rejected" | "error" | "budget_exceeded"
+    error: dict | None  # {"type", "message", "line"}
+    actions: list[dict] = field(default_factory=list)  # {"call", "args", "kwargs", "line", "ok"} per action call
+    printed: str = ""
+    steps: int = 0
+    output: str = ""  # what the plan's process itself wrote to its stdout/stderr (capped; normally empty)
+    isolation: str = "process"  # "process" (child under OS limits) or "in-process" (the fallback)
+
+    @property
+    def reason(self) -> str:
+        """One line: the status and, if any, the error or budget with its plan line."""
+        if self.error is None:
+            return self.status
+        where = f" at line {self.error['line']}" if self.error.get("line") else ""
+        text = f"{self.status}: {self.error['type']}{where}: {self.error['message']}"
+        text = " ".join(text.split())
+        return text if len(text) <= 300 else text[:297] + "..."
+
+    def as_dict(self) -> dict:
+        return {"status": self.status, "error": self.error, "actions": self.actions, "printed": self.printed,
+                "steps": self.steps, "reason": self.reason}
+
+
+def run_plan(code: str, callables: Mapping[str, Callable], action_names: set[str] = frozenset(),
+             budgets: Budgets = Budgets(), error_types: tuple[type[Exception], ...] = (),
+             llm_meter=None, isolation: str = "process") -> SandboxResult:
+    """Check and run a plan; ``callables`` are the API and LMP functions, ``action_names`` those that act.
+
+    ``error_types`` are the exception types the callables raise on bad arguments
+    (the API's typed errors): they become plan errors the plan may catch.
+    ``llm_meter`` (a `PlanLLMMeter` the LMPs call through) is armed with
+    the plan's LLM budget while it runs. ``isolation`` is "process" (a child process
+    under OS limits, where the platform has fork and AF_UNIX; otherwise the
+    fallback) or "in-process" (the interpreter layer only).
+    Whatever the plan does, this returns a SandboxResult; it never raises for the plan's sake.
+    """
+    builtins = plan_builtins()
+    protected = set(callables) | set(builtins) | set(EXCEPTIONS)
+    try:
+        check_plan(code, protected, budgets)
+    except PlanRejected as exc:
+        return SandboxResult("rejected", {"type": "PlanRejected", "message": str(exc), "line": exc.line},
+                             isolation=isolation)
+    host = CallHost(callables, set(action_names), tuple(error_types), budgets.actions, float("inf"), budgets.seconds)
+    job = {"code": code, "budgets": asdict(budgets), "callables": sorted(callables), "actions": sorted(action_names)}
+    if llm_meter is not None:
+        llm_meter.arm(budgets.llm_calls, budgets.llm_prompt_chars)
+    try:
+        outcome, isolation = process.run(job, host, budgets, isolation)
+    finally:
+        if llm_meter is not None:
+            llm_meter.disarm()
+    return SandboxResult(outcome["status"], outcome["error"], host.actions, outcome["printed"], outcome["steps"],
+                         outcome.get("output", ""), isolation)
