@@ -193,12 +193,12 @@ def trunk_cases() -> list[Case]:
 
 
 def expand_cases() -> list[Case]:
-    fig2 = run_construct({"plans": fig2.PLANS})["tree"]
+    fig2_tree = run_construct({"plans": fig2.PLANS})["tree"]
     chain = _chain("Navigate(kitchen)", "Acquire(cup, cabinet)", "Acquire(milk, fridge)", "Place(cup, table)")
     hand = [
-        ("no-failure-prone-nodes", "no target leaves the tree unchanged", fig2, ["Search"], {}),
+        ("no-failure-prone-nodes", "no target leaves the tree unchanged", fig2_tree, ["Search"], {}),
         ("root-only", "an empty tree has no targets", _t(None), ["Acquire"], {}),
-        ("target-without-alternatives", "a target the LLM gives nothing for is unchanged", fig2, ["Acquire"], {}),
+        ("target-without-alternatives", "a target the LLM gives nothing for is unchanged", fig2_tree, ["Acquire"], {}),
         ("alternatives-at-several-depths", "targets at depth 2 and 3 in one chain",
          _t(None, chain), ["Acquire"],
          {"0.0": [["Acquire(cup, dishwasher)", "Acquire(milk, fridge)", "Place(cup, table)"]],
