@@ -22,3 +22,20 @@ class PlanError(Exception):
         super().__init__(message)
         self.type_name, self.message, self.line = type_name, message, line
         self.exception_type = exception_type or Exception
+
+
+# The plan's own control flow, as exceptions inside the interpreter; a plan never sees them.
+
+class Break(Exception):
+    """``break``: caught by the innermost loop."""
+
+
+class Continue(Exception):
+    """``continue``: caught by the innermost loop."""
+
+
+class Return(Exception):
+    """``return value``: caught by the call of the plan function."""
+
+    def __init__(self, value: object) -> None:
+        self.value = value
