@@ -17,7 +17,7 @@ import threading
 import reference
 from reference import commands
 from reference.commands import CommandError
-from reference.harness import bounds, files
+from reference.harness import bounds, files, progress
 
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
@@ -58,14 +58,24 @@ def build_parser() -> argparse.ArgumentParser:
         if hasattr(module, "register"):  # a module may hold only benchmarks (register_bench)
             module.register(sub)
     benches = [m for m in modules if hasattr(m, "register_bench")]
-    if not benches:
-        return parser
-    bench = sub.add_parser("bench", help="benchmarks whose figures go to docs/benchmarks.md",
-                           description="Benchmarks; each prints its figures (--json for machine output).")
-    bench_sub = bench.add_subparsers(dest="bench", metavar="BENCH", required=True)
-    for module in benches:
-        module.register_bench(bench_sub)
+    if benches:
+        bench = sub.add_parser("bench", help="benchmarks whose figures go to docs/benchmarks.md",
+                               description="Benchmarks; each prints its figures (--json for machine output).")
+        bench_sub = bench.add_subparsers(dest="bench", metavar="BENCH", required=True)
+        for module in benches:
+            module.register_bench(bench_sub)
+    _add_progress_flag(parser)
     return parser
+
+
+def _add_progress_flag(parser: argparse.ArgumentParser, top: bool = True) -> None:
+    """``--progress`` on every command and subcommand, before or after the command's name."""
+    parser.add_argument("--progress", action="store_true", default=False if top else argparse.SUPPRESS,
+                        help="show progress and notes on stderr even when it is not a terminal (a log, a pipe)")
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for child in dict.fromkeys(action.choices.values()):  # an alias shares its command's parser
+                _add_progress_flag(child, top=False)
 
 
 _depth = 0  # main() nested inside main() (fixtures record/verify run commands in process)
@@ -79,11 +89,16 @@ def main(argv: list[str] | None = None) -> int:
     passes Ctrl-C up instead of answering it, so the outer command stops at once.
     """
     global _depth
-    parser = build_parser()
     try:
-        args = parser.parse_args(argv)
+        args = build_parser().parse_args(argv)
     except UsageError:
         return EXIT_BAD_INPUT
+    except KeyboardInterrupt:  # Ctrl-C while the commands are still being imported
+        if _depth:
+            raise
+        print("lhref: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    forced_before, progress.FORCED = progress.FORCED, progress.FORCED or args.progress
     _depth += 1
     if _depth == 1 and threading.current_thread() is threading.main_thread():
         bounds.terminate_as_interrupt()
@@ -114,6 +129,7 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     finally:
         _depth -= 1
+        progress.FORCED = forced_before
 
 
 def error_line(exc: BaseException) -> str:

@@ -85,17 +85,42 @@ def test_unparseable_answers_are_counted_and_logged_never_a_crash(tmp_path, text
     assert all(e["success"] is False for e in out["episodes"])
 
 
-def test_a_failing_endpoint_ends_each_episode_with_the_error(tmp_path):
-    server = Hostile("", status=400)
+@pytest.mark.parametrize("status", [400, 500])
+def test_a_failing_endpoint_is_an_error_never_a_result(tmp_path, status):
+    """A model that did not answer measured nothing: one error line naming the failure, no figures, no files."""
+    server = Hostile("", status=status)
+    record, log = tmp_path / "r.jsonl", tmp_path / "log.jsonl"
     try:
-        out = json.loads(bench("--llm", f"openai:{server.url}", "--model", "m"))
+        code, out, err = _run(["bench", "real", "--tasks", "1", "--json", "--llm", f"openai:{server.url}",
+                               "--model", "m", "--record", str(record), "--log", str(log)])
     finally:
         server.close()
-    household = [e for e in out["episodes"] if e["method"] != "dahlia"]
-    assert household and all("HTTP 400 from http://127.0.0.1" in e["error"] for e in household)
-    dahlia = [e for e in out["episodes"] if e["method"] == "dahlia"]
-    assert dahlia and all(e["success"] is False and e["status"] == ["llm_error"] for e in dahlia)
-    assert out["llm_calls"] == 0
+    assert code == 2 and out == "" and len(err.strip().splitlines()) == 1, (code, out, err)
+    assert err.startswith("lhref: error: bench real: the LLM failed") and f"HTTP {status}" in err
+    assert not record.exists() and not log.exists()
+
+
+def test_a_dead_server_and_a_wrong_recording_are_errors_never_results(tmp_path):
+    import socket
+    with socket.socket() as s:  # a port nobody listens on: bound, then closed
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    code, out, err = _run(["bench", "real", "--tasks", "1", "--llm", f"openai:http://127.0.0.1:{port}/v1",
+                           "--model", "m", "--llm-timeout", "2"])
+    assert code == 2 and out == "" and "the LLM failed" in err and len(err.strip().splitlines()) == 1
+    wrong = tmp_path / "wrong.jsonl"
+    wrong.write_text("", encoding="utf-8")
+    code, out, err = _run(["bench", "real", "--tasks", "1", "--llm", f"replay:{wrong}"])
+    assert code == 2 and out == "" and len(err.strip().splitlines()) == 1, err
+
+
+def test_the_record_and_the_replayed_recording_may_not_be_one_file(tmp_path):
+    recording = tmp_path / "r.jsonl"
+    bench("--record", str(recording))
+    before = recording.read_bytes()
+    code, out, err = _run(["bench", "real", "--tasks", "1", "--llm", f"replay:{recording}", "--record",
+                           str(recording)])
+    assert code == 2 and "name the same file" in err and recording.read_bytes() == before
 
 
 def test_bad_arguments_are_one_line_errors():

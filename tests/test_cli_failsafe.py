@@ -227,10 +227,14 @@ def test_counts_are_checked_against_the_split():
     one_error_line(lhref("tta", "--split", "scaling"), "goals_1 .. goals_6")
 
 
-def test_workers_are_capped_at_the_cpu_count(capsys):
+def test_workers_are_capped_at_the_cpu_count(capsys, monkeypatch):
+    from reference.harness import progress
     from reference.harness.bounds import cap_workers, cpu_count
 
     assert cap_workers(1) == 1
+    assert cap_workers(100_000) == cpu_count()
+    assert capsys.readouterr().err == ""  # stderr is not a terminal here: the note is left out
+    monkeypatch.setattr(progress, "FORCED", True)  # --progress
     assert cap_workers(100_000) == cpu_count()
     assert f"capped at {cpu_count()}" in capsys.readouterr().err
 

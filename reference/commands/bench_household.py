@@ -9,10 +9,10 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 import time
 
 from reference import metrics
+from reference.harness import progress
 
 TABLE1_METHODS = ("tta", "cot", "progprompt", "llm_mcts", "llm_mcts_oracle")
 TABLE1_SPLITS = (("base", "simple"), ("base", "hard"), ("novel_scene", "simple"), ("novel_scene", "hard"),
@@ -120,8 +120,8 @@ def run_jobs(jobs: list[tuple], workers: int, llm_spec: tuple | None = None) -> 
         out = []
         for i, job in enumerate(jobs):
             out.append(_job(job, llm_spec))
-            print(f"episode {i + 1}/{len(jobs)}", file=sys.stderr, end="\r")
-        print(file=sys.stderr)
+            progress.counter(f"episode {i + 1}/{len(jobs)}")
+        progress.end_counter()
         return out
     import multiprocessing
 
@@ -135,8 +135,8 @@ def run_jobs(jobs: list[tuple], workers: int, llm_spec: tuple | None = None) -> 
     with multiprocessing.get_context("spawn").Pool(workers, initializer=ignore_interrupts) as pool:
         for done, part in enumerate(pool.imap(_chunk, [(c, llm_spec) for c in chunks])):  # imap keeps the order
             out += part
-            print(f"chunk {done + 1}/{len(chunks)}", file=sys.stderr, end="\r")
-    print(file=sys.stderr)
+            progress.counter(f"chunk {done + 1}/{len(chunks)}")
+    progress.end_counter()
     return out
 
 

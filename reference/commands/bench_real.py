@@ -20,7 +20,6 @@ from __future__ import annotations
 import json
 import time
 from concurrent.futures import ThreadPoolExecutor
-from pathlib import Path
 
 from reference.commands import CommandError
 
@@ -41,7 +40,7 @@ def register_bench(bench_sub) -> None:
     p.add_argument("--episodes", type=int, default=1, help="DAHLIA episodes per task at most (default 1)")
     p.add_argument("--concurrency", type=int, default=1,
                    help="episodes (so requests) in flight at once; results do not depend on it (default 1)")
-    p.add_argument("--log", type=Path, metavar="FILE", help="write every unparsed answer with its reason (JSON Lines)")
+    p.add_argument("--log", metavar="FILE", help="write every unparsed answer with its reason (JSON Lines)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(handler=_bench_real)
 
@@ -131,24 +130,42 @@ def run_bench(args, backend) -> tuple[dict, list, list]:
     return figures, log, records
 
 
-def _write_records(path: Path, records) -> None:
+def _write_records(path, records) -> None:
+    """Append the calls to ``path``, staged: they land only when the command succeeds."""
     from llm_stub.recorded import record_line
+    from reference.harness import files
 
-    with Path(path).open("a", encoding="utf-8", newline="\n") as out:
+    with open(files.staged_append(path), "a", encoding="utf-8", newline="\n") as out:
         for request, response in records:
             out.write(record_line(request, response) + "\n")
 
 
+def first_failure(figures: dict) -> str | None:
+    """The first episode that ended because the LLM failed, as one line; None when every answer came back."""
+    for row in figures["episodes"]:
+        if row.get("error") or "llm_error" in row.get("status", ()):
+            reason = row.get("error") or "the LLM failed during the episode"
+            return f"{row['method']} on {row['task']}: {reason}"
+    return None
+
+
 def _bench_real(args) -> int:
+    from reference.harness import files
+
     if not 1 <= args.tasks <= len(TABLETOP_TASKS):
         raise CommandError(f"--tasks must be 1-{len(TABLETOP_TASKS)}, got {args.tasks}")
     if args.concurrency < 1 or args.episodes < 1:
         raise CommandError("--concurrency and --episodes must be at least 1")
+    replayed = args.llm[len("replay:"):] if args.llm.startswith("replay:") else None
+    files.check_paths({"--record": args.record, "--log": args.log}, {"--llm replay": replayed})
     figures, log, records = run_bench(args, _backend(args))
+    failure = first_failure(figures)
+    if failure is not None:  # a model that did not answer measured nothing: no figures, no files
+        raise CommandError(f"bench real: the LLM failed, so there is no result: {failure}")
     if args.record:
         _write_records(args.record, records)
     if args.log:
-        args.log.write_text("".join(json.dumps(e, sort_keys=True) + "\n" for e in log), encoding="utf-8")
+        files.atomic_write_text(args.log, "".join(json.dumps(e, sort_keys=True) + "\n" for e in log))
     if args.json:
         print(json.dumps(figures, sort_keys=True))
     else:

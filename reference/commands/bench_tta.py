@@ -4,10 +4,9 @@ from __future__ import annotations
 
 import json
 import statistics
-import sys
 import time
 
-from reference.harness import files
+from reference.harness import files, progress
 
 
 def register_bench(bench) -> None:
@@ -54,8 +53,8 @@ def _overhead(args) -> int:
         total = time.perf_counter() - start
         per_call.append((total - llm.seconds) / max(llm.calls, 1) * 1000.0)
         llm_share.append(llm.seconds / llm.calls * 1000.0 if llm.calls else 0.0)
-        print(f"episode {i + 1}/{args.tasks}", file=sys.stderr, end="\r")
-    print(file=sys.stderr)
+        progress.counter(f"episode {i + 1}/{args.tasks}")
+    progress.end_counter()
     result = {"median_ms_per_llm_call": round(statistics.median(per_call), 4),
               "median_scripted_llm_ms_per_call": round(statistics.median(llm_share), 4), "episodes": args.tasks}
     if args.json:

@@ -14,8 +14,8 @@ that did not parse with the reason.
 from __future__ import annotations
 
 import json
+import os
 import time
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from reference.commands import CommandError
@@ -32,7 +32,7 @@ def register(sub) -> None:
     collect.add_argument("--per-purpose", type=int, default=20, help="distinct requests per purpose (default 20)")
     collect.add_argument("--concurrency", type=int, default=1, help="requests in flight (default 1)")
     collect.add_argument("--purposes", metavar="LIST", help="comma-separated purposes to ask (default: all)")
-    collect.add_argument("--out", type=Path, required=True, help="the corpus file to write (JSON Lines)")
+    collect.add_argument("--out", required=True, help="the corpus file to write (JSON Lines)")
     collect.add_argument("--format-examples", action="store_true",
                          help="append a worked example answer in the purpose's format to each request (household "
                               "purposes only; reference.harness.format_examples) and record the changed requests")
@@ -42,7 +42,7 @@ def register(sub) -> None:
     collect.set_defaults(handler=_collect)
     rates = actions.add_parser("rates", help="the parse rate per purpose of a recording")
     rates.add_argument("corpus", type=Path, help="a recording (JSON Lines)")
-    rates.add_argument("--log", type=Path, metavar="FILE", help="write every unparsed answer with its reason")
+    rates.add_argument("--log", metavar="FILE", help="write every unparsed answer with its reason")
     rates.add_argument("--json", action="store_true", help="print one JSON object")
     rates.set_defaults(handler=_rates)
 
@@ -67,6 +67,7 @@ def _load(paths) -> list:
 
 def _collect(args) -> int:
     from llm_stub.recorded import record_line
+    from reference.harness import bounds, files
     from reference.harness.llms import make_llm
     from reference.llm import LLMError
 
@@ -74,15 +75,23 @@ def _collect(args) -> int:
         raise CommandError("--per-purpose and --concurrency must be at least 1")
     if args.llm == "scripted":
         raise CommandError("corpus collect needs a model: --llm openai:URL --model NAME (or replay:FILE)")
+    replayed = args.llm[len("replay:"):] if args.llm.startswith("replay:") else None
+    files.check_paths({"--out": args.out, "--record": args.record},
+                      {"--llm replay": replayed, **{f"recording {s}": s for s in args.sources}})
     requests = pick_requests(_load(args.sources), args.per_purpose)
-    if args.purposes:
-        wanted = set(args.purposes.split(","))
+    if args.purposes is not None:
+        wanted = [p.strip() for p in args.purposes.split(",")]
+        known = sorted({r.purpose for r in requests})
+        unknown = [p for p in wanted if p not in known]
+        if unknown:
+            raise CommandError(f"--purposes: {unknown[0]!r} is not a purpose of the recordings; they have "
+                               f"{', '.join(known) or 'none'}")
         requests = [r for r in requests if r.purpose in wanted]
     if args.format_examples:
         from reference.harness.format_examples import EXAMPLES, with_format_example
 
         requests = [with_format_example(r) for r in requests if r.purpose in EXAMPLES]
-    if args.resume and args.out.exists():
+    if args.resume and os.path.exists(args.out):
         done = {request.key() for request, _ in _load([args.out])}
         requests = [r for r in requests if r.key() not in done]
     try:
@@ -94,32 +103,32 @@ def _collect(args) -> int:
     def ask(request):
         try:
             return record_line(request, llm.complete(request))
-        except LLMError as exc:  # a failed request is reported, the corpus goes on
-            print(f"corpus: {exc}", flush=True)
-            return None
+        except LLMError as exc:  # a model that did not answer: the corpus would be a list of its failures
+            raise CommandError(f"corpus collect: the LLM failed on a {request.purpose} request, so nothing was "
+                               f"written (--resume keeps what an earlier run wrote): {exc}") from None
 
-    args.out.parent.mkdir(parents=True, exist_ok=True)
+    # Staged: the corpus lands whole when every request was answered; Ctrl-C or a failure leaves --out as it was.
+    staged = files.staged_append(args.out, keep=args.resume)
     written, start = 0, time.perf_counter()
-    with ThreadPoolExecutor(max_workers=args.concurrency) as pool, args.out.open(
-            "a" if args.resume else "w", encoding="utf-8", newline="\n") as out:
-        for line in pool.map(ask, requests):  # map keeps the fixed order
-            if line is not None:
-                out.write(line + "\n")
-                out.flush()
-                written += 1
+    with open(staged, "a", encoding="utf-8", newline="\n") as out:
+        for line in bounds.ordered_map(ask, requests, args.concurrency):  # in the fixed order
+            out.write(line + "\n")
+            written += 1
     wall = time.perf_counter() - start
     print(f"corpus: {written} of {len(requests)} requests answered into {args.out} in {wall:.1f} s "
-          f"({written / wall:.3f} calls/s, {args.concurrency} in flight)")
-    return 0 if written == len(requests) else 1
+          f"({written / wall if wall > 0 else 0.0:.3f} calls/s, {args.concurrency} in flight)")
+    return 0
 
 
 def _rates(args) -> int:
+    from reference.harness import files
     from reference.harness.parse_audit import audit
 
     rates, log = audit(_load([args.corpus]))
     table = {purpose: rate.as_dict() for purpose, rate in rates.items()}
     if args.log:
-        args.log.write_text("".join(json.dumps(e, sort_keys=True) + "\n" for e in log), encoding="utf-8")
+        files.check_paths({"--log": args.log}, {"corpus": args.corpus})
+        files.atomic_write_text(args.log, "".join(json.dumps(e, sort_keys=True) + "\n" for e in log))
     if args.json:
         print(json.dumps({"corpus": args.corpus.name, "parse_rate": table}, sort_keys=True))
         return 0

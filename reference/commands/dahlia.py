@@ -14,7 +14,7 @@ import sys
 from reference import dahlia
 from reference.commands import CommandError
 from reference.dahlia_examples import EXAMPLE_SEEDS
-from reference.harness import files
+from reference.harness import files, progress
 from reference.harness.tabletop import make_llm, run_episode, tabletop_env
 
 TABLE3 = ("A", "B", "C", "D", "E", "F", "G", "H", "I", "J")
@@ -183,7 +183,7 @@ def _bench(args) -> int:
              text_only=args.llm_text_only)  # a bad --llm is one line before anything runs
     factory = lambda: make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout,
                                text_only=args.llm_text_only)  # noqa: E731
-    rates = bench_rates(tasks, variants, args.seeds, lambda line: print(line, file=sys.stderr), factory)
+    rates = bench_rates(tasks, variants, args.seeds, progress.line, factory)
     if args.svg:
         from reference.pictures.charts import grouped_bar_chart
         series = []
@@ -228,6 +228,6 @@ def _calibrate(args) -> int:
             if best is None or abs(sr - PAPER["cap"][i]) < best[0]:
                 best = (abs(sr - PAPER["cap"][i]), k, sr, rates[family])
         chosen[family] = best[3]
-        print(f"{task} {family}: CaP {best[2]:.0f} [{PAPER['cap'][i]}] with x{best[1]} -> {best[3]}", file=sys.stderr)
+        progress.line(f"{task} {family}: CaP {best[2]:.0f} [{PAPER['cap'][i]}] with x{best[1]} -> {best[3]}")
     print(json.dumps(chosen, sort_keys=True))
     return 0

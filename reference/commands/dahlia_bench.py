@@ -11,12 +11,12 @@ trusted under the scripted LLM (docs/benchmarks.md, "DAHLIA"; docs/llm-stub.md, 
 from __future__ import annotations
 
 import json
-import sys
 
 from reference import dahlia
 from reference.commands import CommandError
 from reference.commands.dahlia import BENCH_ORDER, TABLE3, TABLE4, _split, bench_rates
 from reference.dahlia_examples import EXAMPLE_SEEDS
+from reference.harness import progress
 from reference.harness.tabletop import TabletopWorld, plan_interface, tabletop_env
 
 TOLERANCE_GRID = (0.25, 0.5, 0.75, 1.0, 1.5)
@@ -114,7 +114,7 @@ def _calibrate(args) -> int:
         table = confusion(TABLE3, "planner-only", args.seeds, tolerance)
         right = sum(c["tp"] + c["tn"] for c in table.values())
         total = sum(sum(c.values()) for c in table.values())
-        print(f"tolerance {tolerance}: accuracy {100.0 * right / total:.1f}% over {total} verdicts", file=sys.stderr)
+        progress.line(f"tolerance {tolerance}: accuracy {100.0 * right / total:.1f}% over {total} verdicts")
         if best is None or right > best[0]:
             best = (right, tolerance)
     print(json.dumps({"tolerance": best[1]}))
@@ -137,8 +137,7 @@ def _sweep(args) -> int:
         factory = lambda v=value: CheckedLLM(ScriptedTabletopLLM(mechanism=Mechanism(novelty_power=v)))  # noqa: E731
         rates = bench_rates(tasks, BENCH_ORDER, args.seeds, llm_factory=factory)
         out[str(value)] = {v: round(sum(rates[v].values()) / len(tasks), 1) for v in BENCH_ORDER}
-        print(f"novelty_power {value}: " + ", ".join(f"{v} {out[str(value)][v]:.1f}" for v in BENCH_ORDER),
-              file=sys.stderr)
+        progress.line(f"novelty_power {value}: " + ", ".join(f"{v} {out[str(value)][v]:.1f}" for v in BENCH_ORDER))
     if args.json:
         print(json.dumps({"table": args.table, "seeds": args.seeds, "mean_sr": out}, sort_keys=True))
         return 0

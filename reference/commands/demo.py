@@ -39,7 +39,7 @@ def register(sub) -> None:
     from reference.harness.llms import add_llm_arguments
     add_llm_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print the trace as one JSON object instead of text")
-    parser.add_argument("--dot", type=Path, metavar="FILE",
+    parser.add_argument("--dot", metavar="FILE",
                         help="also write the executed tree as Graphviz DOT (default: none)")
     from reference.commands.tta import add_svg_argument
     add_svg_argument(parser)

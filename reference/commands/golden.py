@@ -92,7 +92,7 @@ def _regen(args) -> int:
     except golden.CaseError as exc:
         raise CommandError(str(exc)) from None
     for name, count in counts.items():
-        print(f"{name}: {count} cases", file=sys.stderr)
+        print(f"{name}: {count} cases")
     return 0
 
 

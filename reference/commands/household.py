@@ -11,7 +11,7 @@ import sys
 from pathlib import Path
 
 from reference.commands import CommandError
-from reference.harness import files
+from reference.harness import files, progress
 from worlds.household import GraphError, ScriptError, State
 from worlds.household.execute import run_lines
 from worlds.household.fixtures import (check_all, default_root, known_split, load_expert, load_tasks, split_names,
@@ -196,7 +196,7 @@ def cmd_stats(args) -> int:
             except OracleError:
                 pass
         success[key] = solved / len(tasks) if tasks else 0.0
-        print(f"{key}: {len(tasks)} tasks, oracle {solved}/{len(tasks)}", file=sys.stderr)
+        progress.line(f"{key}: {len(tasks)} tasks, oracle {solved}/{len(tasks)}")
     result = {"splits": sizes, "expert_trajectories": expert, "oracle_success": success}
     if args.json:
         print(json.dumps(result, sort_keys=False))
@@ -246,7 +246,7 @@ def cmd_export(args) -> int:
     files.check_output_path(args.out, "--out file")
     document = scene_document(_task(args))
     files.atomic_write_text(args.out, json.dumps(document, indent=1, sort_keys=True) + "\n")
-    print(f"{args.out}: {len(document['nodes'])} nodes, {len(document['edges'])} edges", file=sys.stderr)
+    progress.note(f"{args.out}: {len(document['nodes'])} nodes, {len(document['edges'])} edges")
     return 0
 
 
@@ -279,7 +279,7 @@ def cmd_fixtures(args) -> int:
     if args.check:
         differing = check_all(root)
         for rel in differing:
-            print(f"differs: {rel}", file=sys.stderr)
+            print(f"differs: {rel}")
         return 1 if differing else 0
     rendered = sorted(render_all().items())  # everything generated before the first file is replaced
     for rel, text in rendered:

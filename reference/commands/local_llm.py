@@ -18,6 +18,7 @@ import sys
 import threading
 
 from reference.commands import CommandError
+from reference.harness import progress
 
 
 def register(sub) -> None:
@@ -91,7 +92,7 @@ def _serve(args) -> int:
         threading.Event().wait()
     finally:
         server.stop()
-        print("local-llm: stopped", file=sys.stderr, flush=True)
+        progress.note("local-llm: stopped")
     return 0
 
 

@@ -9,9 +9,9 @@ seeds 0..N-1 and score ground truth (`KitchenEnv.success()`) after the loop ends
 from __future__ import annotations
 
 import json
-import sys
 
 from reference.commands import CommandError
+from reference.harness import progress
 
 CALVIN = ("lift_block", "rotate_block", "turn_on_switch", "open_slide_door", "open_drawer")
 FRANKA = ("microwave", "kettle", "light", "top_burner", "bottom_burner", "slider_cabinet", "hinge_cabinet")
@@ -92,11 +92,11 @@ def _table5(args) -> int:
     factory = CheckedFactory(lambda: make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout,
                                               text_only=args.llm_text_only))
 
-    def progress(line: str) -> None:
+    def report(line: str) -> None:
         factory.check()
-        print(line, file=sys.stderr)
+        progress.line(line)
 
-    rates = table5_rates(tasks, args.seeds, progress, factory)
+    rates = table5_rates(tasks, args.seeds, report, factory)
     factory.check()
     if args.svg:
         from reference.pictures.charts import grouped_bar_chart

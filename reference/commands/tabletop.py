@@ -8,11 +8,10 @@ from __future__ import annotations
 
 import json
 import statistics
-import sys
 import time
 
 from reference.commands import CommandError
-from reference.harness import files
+from reference.harness import files, progress
 
 BENCH_SEEDS = 5
 
@@ -137,7 +136,7 @@ def _oracle(args) -> int:
             successes += env.success()
             hashes.append(env.state_hash())
         report[task] = {"success_rate": successes / args.seeds, "state_hashes": hashes}
-        print(f"{task}: {successes}/{args.seeds}", file=sys.stderr)
+        progress.line(f"{task}: {successes}/{args.seeds}")
     if args.json:
         print(json.dumps(report, sort_keys=False))
     else:

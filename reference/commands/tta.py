@@ -27,7 +27,7 @@ def register(sub) -> None:
     from reference.harness.llms import add_llm_arguments
     add_llm_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of text")
-    parser.add_argument("--trace", type=Path, metavar="FILE",
+    parser.add_argument("--trace", metavar="FILE",
                         help="write every LLM call, tried action and A* expansion to FILE (JSON; default: none)")
     add_svg_argument(parser)
     parser.set_defaults(handler=_tta)
@@ -42,24 +42,18 @@ def add_task_arguments(parser, default_split: str = "base") -> None:
 
 
 def add_svg_argument(parser) -> None:
-    parser.add_argument("--svg", type=Path, metavar="FILE",
+    parser.add_argument("--svg", metavar="FILE",
                         help="also write the executed task tree as an SVG picture (node ids, subtasks, visit order, "
                              "outcome colours, inserted branches dashed; default: none)")
 
 
 def check_outputs(args) -> None:
-    """Every output path is checked before the episode runs, and no two outputs may be the same file."""
+    """Every output path is checked before the episode runs, and no two paths (the replayed recording among
+    them) may be the same file."""
     outputs = {flag: getattr(args, attr, None) for flag, attr in
                (("--record", "record"), ("--trace", "trace"), ("--svg", "svg"), ("--dot", "dot"))}
-    seen: dict[Path, str] = {}
-    for flag, path in outputs.items():
-        if path is None:
-            continue
-        files.check_output_path(path, f"{flag} file")
-        resolved = Path(path).resolve()
-        if resolved in seen:
-            raise CommandError(f"{seen[resolved]} and {flag} name the same file {path}; give them different files")
-        seen[resolved] = flag
+    llm = getattr(args, "llm", "")
+    files.check_paths(outputs, {"--llm replay": llm[len("replay:"):] if llm.startswith("replay:") else None})
 
 
 def check_task(split: str, difficulty: str, index: int) -> dict:

@@ -20,7 +20,8 @@ def cap_workers(requested: int) -> int:
     """``requested`` worker processes, capped at the CPU count with a note on stderr when capped."""
     cpus = cpu_count()
     if requested > cpus:
-        print(f"lhref: note: --workers {requested} capped at {cpus}, the number of CPUs", file=sys.stderr)
+        from reference.harness import progress
+        progress.note(f"note: --workers {requested} capped at {cpus}, the number of CPUs")
         return cpus
     return requested
 
@@ -61,3 +62,48 @@ def ignore_interrupts() -> None:
         parent = multiprocessing.parent_process()
         if parent is not None and os.getppid() != parent.pid:
             os._exit(1)
+
+
+def ordered_map(function, items, workers: int):
+    """``function(item)`` for every item, ``workers`` at a time on threads, yielded in the items' order.
+
+    The threads are daemons: Ctrl-C or SIGTERM ends the command at once, even while a call waits on a
+    slow server (a `ThreadPoolExecutor` would make the process wait for every call in flight). The first
+    exception a call raises is raised here, in order, and no further item is started.
+    """
+    import threading
+
+    items = list(items)
+    outcomes: list[tuple[bool, object] | None] = [None] * len(items)
+    state = {"next": 0, "stop": False}
+    changed = threading.Condition()
+
+    def work() -> None:
+        while True:
+            with changed:
+                if state["stop"] or state["next"] >= len(items):
+                    return
+                index = state["next"]
+                state["next"] += 1
+            try:
+                outcome = (True, function(items[index]))
+            except BaseException as exc:  # noqa: BLE001 - handed to the caller's thread, raised there
+                outcome = (False, exc)
+            with changed:
+                outcomes[index] = outcome
+                state["stop"] = state["stop"] or not outcome[0]
+                changed.notify_all()
+
+    for _ in range(max(1, min(workers, len(items)))):
+        threading.Thread(target=work, daemon=True).start()
+    for index in range(len(items)):
+        with changed:
+            while outcomes[index] is None:
+                changed.wait(0.1)  # a bounded wait, so that Ctrl-C is answered promptly
+            ok, value = outcomes[index]
+            outcomes[index] = None
+        if not ok:
+            with changed:
+                state["stop"] = True
+            raise value
+        yield value

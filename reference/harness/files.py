@@ -7,7 +7,11 @@ message names the file and, where it can, the line and field; the CLI prints it 
 
 Writing: a file is written to a temporary file in the same folder and renamed into place
 (`os.replace`), so a reader sees the old bytes or the new ones, never half a file; a folder is
-built beside its destination and moved in at the end. `check_output_path` runs before the
+built beside its destination and moved in at the end. What the output path names is respected:
+a symbolic link is followed and its target replaced (the link stays a link); a device, FIFO or
+socket (``/dev/null``, ``/dev/stdout``, a pipe) is written through, never replaced; a regular file
+keeps its permission bits, and a new one gets the umask's (0666 less the umask). Nothing is ever
+read from an output path, except the earlier lines of a recording that is appended to. `check_output_path` runs before the
 work starts, so a run is never thrown away for a typo in an output path. Writes that must wait
 for the end of a command (a recording appended call by call) are staged with `staged_append`
 and land only when `commit_staged` runs; an interrupted or failed command calls
@@ -19,6 +23,7 @@ from __future__ import annotations
 import json
 import os
 import shutil
+import stat
 import tempfile
 from pathlib import Path
 
@@ -151,15 +156,52 @@ def seed_arg(text: str) -> int:
 
 def check_output_path(path, what: str = "output file") -> Path:
     """Fail now, before any work, when ``path`` cannot be written later: its folder missing, it a folder."""
+    raw = os.fspath(path)
+    if raw == "" or raw.endswith(os.sep):  # Path() would quietly turn "x.svg/" into "x.svg"
+        raise InputError(f"{raw or repr(raw)}: the {what} must name a file, not a folder")
     path = Path(path)
     folder = path.parent if str(path.parent) else Path(".")
     if path.is_dir():
         raise InputError(f"{path}: the {what} is a directory")
+    if _written_through(path):  # a device or a pipe is written in place: it, not its folder, must be writable
+        if not os.access(path, os.W_OK):
+            raise InputError(f"{path}: the {what} is not writable")
+        return path
     if not folder.is_dir():
         raise InputError(f"{path}: no such directory for the {what}: {folder}")
     if not os.access(folder, os.W_OK):
         raise InputError(f"{path}: the directory of the {what} is not writable")
     return path
+
+
+def check_paths(outputs: dict, inputs: dict | None = None) -> None:
+    """Before any work: every output path can be written (`check_output_path`; a flag ending in ``/`` or named
+    ``--render`` is a folder), and no two of the command's paths, inputs and outputs alike, name one file.
+
+    ``outputs`` and ``inputs`` map a flag (``"--svg"``) to its path or None (not given). Two paths are the
+    same file when they resolve alike (links followed) or, both existing, `os.path.samefile` says so.
+    """
+    given = [(flag, path, True) for flag, path in outputs.items() if path is not None]
+    given += [(flag, path, False) for flag, path in (inputs or {}).items() if path is not None]
+    for flag, path, is_output in given:
+        if is_output:
+            if flag == "--render":
+                check_output_dir(path, f"{flag} folder")
+            else:
+                check_output_path(path, f"{flag} file")
+    for i, (flag, path, is_output) in enumerate(given):
+        for other, other_path, other_is_output in given[:i]:
+            if (is_output or other_is_output) and _same_file(path, other_path):
+                raise InputError(f"{other} and {flag} name the same file {path}; give them different files")
+
+
+def _same_file(a, b) -> bool:
+    if os.path.realpath(a) == os.path.realpath(b):
+        return True
+    try:
+        return os.path.samefile(a, b)
+    except OSError:  # one of them does not exist yet
+        return False
 
 
 def check_output_dir(path, what: str = "output folder") -> Path:
@@ -175,20 +217,68 @@ def check_output_dir(path, what: str = "output folder") -> Path:
     return path
 
 
+def _written_through(path) -> bool:
+    """True when ``path`` (after links) exists and is not a regular file: a device, FIFO or socket."""
+    try:
+        return not stat.S_ISREG(os.stat(path).st_mode)
+    except OSError:
+        return False
+
+
+def _replaced_path(path: Path) -> Path:
+    """The file an atomic write replaces: a symbolic link's final target, so that the link stays a link."""
+    return Path(os.path.realpath(path)) if path.is_symlink() else path
+
+
+def _new_file_mode() -> int:
+    mask = os.umask(0o022)  # reading the umask means setting it; it is put back at once
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
+def write_through(path, data: bytes) -> None:
+    """Write ``data`` into a device or pipe as it is (no temporary file, no rename)."""
+    try:
+        with open(path, "wb") as out:
+            out.write(data)
+    except OSError as exc:
+        raise InputError(f"{path}: cannot write the output: {exc.strerror or exc}") from None
+
+
 def atomic_write_bytes(path, data: bytes) -> None:
-    """Write ``data`` to a temporary file beside ``path`` and rename it into place."""
+    """Write ``data`` to a temporary file beside ``path`` and rename it into place (see the module's rules)."""
     path = Path(path)
-    handle, temp = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".", prefix=f".{path.name}.",
-                                    suffix=".tmp")
+    if _written_through(path):
+        write_through(path, data)
+        return
+    target = _replaced_path(path)
+    folder = target.parent if str(target.parent) else Path(".")
+    handle, temp = tempfile.mkstemp(dir=folder, prefix=f".{target.name}.", suffix=".tmp")
     try:
         with os.fdopen(handle, "wb") as out:
             out.write(data)
             out.flush()
+            _copy_mode(out.fileno(), target)
             os.fsync(out.fileno())
-        os.replace(temp, path)
+        os.replace(temp, target)
     except BaseException:
         Path(temp).unlink(missing_ok=True)
         raise
+
+
+def _copy_mode(fd: int, target: Path) -> None:
+    """Give the temporary file the permissions (and, where allowed, the owner) the result should have."""
+    try:
+        old = os.stat(target)
+    except FileNotFoundError:
+        os.fchmod(fd, _new_file_mode())
+        return
+    os.fchmod(fd, stat.S_IMODE(old.st_mode))
+    if (old.st_uid, old.st_gid) != (os.getuid(), os.getgid()):
+        try:
+            os.fchown(fd, old.st_uid, old.st_gid)
+        except PermissionError:  # only root may give a file away; the bytes still land, owned by us
+            pass
 
 
 def atomic_write_text(path, text: str) -> None:
@@ -261,14 +351,21 @@ class SwappedDir(StagedDir):
 _STAGED: dict[Path, Path] = {}  # final path -> temporary copy being appended to
 
 
-def staged_append(path) -> Path:
-    """The temporary file to append to in place of ``path`` (a copy of its current bytes, made once)."""
-    final = Path(path).resolve()
+def staged_append(path, keep: bool = True) -> Path:
+    """The temporary file to append to in place of ``path`` (a copy of its current bytes, made once).
+
+    A regular file's bytes are copied first (unless ``keep`` is false: the file is then replaced
+    whole), so that the new lines follow the old ones; a device or pipe is never read: the staged
+    lines are written through to it when the command succeeds.
+    """
+    path = Path(path)
+    final = path if _written_through(path) else Path(os.path.realpath(path))
     if final not in _STAGED:
         check_output_path(final)
-        handle, temp = tempfile.mkstemp(dir=final.parent, prefix=f".{final.name}.", suffix=".tmp")
+        handle, temp = tempfile.mkstemp(prefix=f".{final.name}.", suffix=".tmp",
+                                        dir=None if _written_through(final) else final.parent)
         os.close(handle)
-        if final.exists():
+        if keep and final.exists() and not _written_through(final):
             shutil.copyfile(final, temp)
         _STAGED[final] = Path(temp)
     return _STAGED[final]
@@ -278,6 +375,12 @@ def commit_staged() -> None:
     """Move every staged file into place (the command succeeded)."""
     while _STAGED:
         final, temp = _STAGED.popitem()
+        if _written_through(final):
+            write_through(final, temp.read_bytes())
+            temp.unlink(missing_ok=True)
+            continue
+        with open(temp, "rb+") as out:
+            _copy_mode(out.fileno(), final)
         os.replace(temp, final)
 
 

@@ -41,7 +41,7 @@ def add_llm_arguments(parser) -> None:
                         help="for --llm openai:... with a model that reads text only: leave a request's images "
                              "(DAHLIA's reporter camera images) out of what is sent; the request and its recording "
                              "still hold them (default: images are sent)")
-    parser.add_argument("--record", type=Path, metavar="FILE",
+    parser.add_argument("--record", metavar="FILE",
                         help="append every LLM call to FILE (JSON Lines, replayable with --llm replay:FILE); the "
                              "calls land in FILE only when the command succeeds (default: no recording)")
 
