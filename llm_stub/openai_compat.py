@@ -15,15 +15,19 @@ Authorization header: never printed, logged or recorded. Images in a message
 the reporter.
 
 Failures are `LLMError`s with one-line messages naming the purpose, the server
-and the cause. HTTP 429 (honouring Retry-After) and 5xx answers, timeouts and
-refused connections are retried a bounded number of times with exponential
-backoff; anything else fails at once. The client is thread-safe, so several
+and the cause: a refused connection, an HTTP error status, an answer that is not
+HTTP (a bad status line, a cut body, bad chunking, an oversized header) or not
+JSON. ``timeout`` bounds each try from the request to the answer's last byte,
+however slowly the server sends it. HTTP 429 (honouring Retry-After) and 5xx
+answers, timeouts, broken answers and refused connections are retried a bounded
+number of times with exponential backoff; anything else fails at once. The client is thread-safe, so several
 requests can be in flight at once (`stats` counts them under a lock).
 """
 
 from __future__ import annotations
 
 import base64
+import http.client
 import json
 import os
 import socket
@@ -39,6 +43,7 @@ DEFAULT_TIMEOUT = 120.0
 DEFAULT_RETRIES = 2
 DEFAULT_BACKOFF = 0.5
 MAX_RETRY_AFTER = 30.0
+MAX_ANSWER_BYTES = 64 * 1024 * 1024  # one chat completion is kilobytes; a runaway server is refused
 
 # purpose -> (max_tokens, stop sequences). A cap is a few times what a valid answer needs: a plan of
 # up to ten subtask lines, one script line for an action, a short continuation for a future, one
@@ -83,6 +88,9 @@ class OpenAICompatLLM:
         self.limits = {**LIMITS, **(limits or {})}
         self.send_images = send_images  # False for a text-only model: a request's images are left out of the HTTP body
         self._api_key = os.environ.get(api_key_env, "")
+        if any(not (32 <= ord(c) <= 126 or 160 <= ord(c) <= 255) for c in self._api_key):
+            raise LLMError(f"openai: the API key in ${api_key_env} holds a character an HTTP header cannot carry "
+                           "(a newline, a control character or a letter beyond Latin-1); it was not sent")
         self._lock = threading.Lock()
         self._one_per_call = False  # set once the server has refused n > 1
         self.stats = CallStats()
@@ -151,12 +159,10 @@ class OpenAICompatLLM:
             wait = self.backoff * (2 ** attempt)
             try:
                 req = urllib.request.Request(self.url, data=payload, headers=headers, method="POST")
-                with urllib.request.urlopen(req, timeout=self.timeout) as response:
-                    raw = response.read()
-                    status = response.status
+                status, raw = self._exchange(req)
                 break
             except urllib.error.HTTPError as exc:
-                status, raw = exc.code, exc.read()
+                status, raw = exc.code, getattr(exc, "body", b"")
                 retryable = status == 429 or status >= 500
                 if not retryable or attempt >= self.retries:
                     raise HTTPStatusError(status, f"openai: HTTP {status} from {self.url}: {_error_text(raw)}"
@@ -171,13 +177,17 @@ class OpenAICompatLLM:
                 elif isinstance(reason, (socket.timeout, TimeoutError)):
                     problem = f"no answer within {self.timeout:g} s (see --llm-timeout)"
                 else:
-                    problem = str(reason)
+                    problem = " ".join(str(reason).split())
                 if attempt >= self.retries:
                     raise LLMError(f"openai: cannot reach {self.url}: {problem}") from None
             except (TimeoutError, socket.timeout):
                 if attempt >= self.retries:
                     raise LLMError(f"openai: no answer from {self.url} within {self.timeout:g} s "
                                    "(see --llm-timeout)") from None
+            except (http.client.HTTPException, ValueError) as exc:  # not HTTP: a bad status line, chunk, header
+                if attempt >= self.retries:
+                    raise LLMError(f"openai: the answer of {self.url} is not valid HTTP: "
+                                   f"{_protocol_problem(exc)}") from None
             except (ConnectionError, OSError) as exc:
                 if attempt >= self.retries:
                     raise LLMError(f"openai: cannot reach {self.url}: {exc.strerror or exc}") from None
@@ -185,9 +195,56 @@ class OpenAICompatLLM:
             self.sleep(wait)
         try:
             return json.loads(raw.decode("utf-8"))
-        except (UnicodeDecodeError, json.JSONDecodeError):
+        except (UnicodeDecodeError, ValueError):  # ValueError: not JSON, or an integer beyond Python's 4,300 digits
             snippet = raw[:60].decode("utf-8", "replace")
             raise LLMError(f"openai: HTTP {status} from {self.url} is not JSON: {snippet!r}") from None
+
+    def _exchange(self, req) -> tuple[int, bytes]:
+        """One HTTP request and its whole answer within ``timeout`` seconds, however slowly the server sends it.
+
+        The socket's own timeout bounds each read; a server that drips a byte at a time would pass every
+        read, so the exchange runs on a daemon thread and is abandoned at the deadline (the thread ends
+        at its next read timeout)."""
+        done: dict = {}
+
+        def run() -> None:
+            try:
+                with urllib.request.urlopen(req, timeout=self.timeout) as response:
+                    done["answer"] = (response.status, _bounded_read(response))
+            except urllib.error.HTTPError as exc:  # its body (the server's reason) is read here, in time too
+                try:
+                    exc.body = exc.read(64 * 1024)
+                except Exception:  # noqa: BLE001 - an unreadable error body leaves the status alone
+                    exc.body = b""
+                done["error"] = exc
+            except BaseException as exc:  # noqa: BLE001 - raised again in the caller's thread
+                done["error"] = exc
+
+        worker = threading.Thread(target=run, daemon=True)
+        worker.start()
+        worker.join(self.timeout)
+        if worker.is_alive():
+            raise TimeoutError
+        if "error" in done:
+            raise done["error"]
+        return done["answer"]
+
+
+def _bounded_read(response) -> bytes:
+    """The whole body, at most `MAX_ANSWER_BYTES`; a body cut short of its Content-Length is IncompleteRead."""
+    raw = response.read(MAX_ANSWER_BYTES + 1)
+    if len(raw) > MAX_ANSWER_BYTES:
+        raise ValueError(f"an answer larger than {MAX_ANSWER_BYTES} bytes")
+    missing = getattr(response, "length", None)
+    if missing:  # a read of a given size stops quietly at the end of the connection
+        raise http.client.IncompleteRead(raw[-40:], missing)
+    return raw
+
+
+def _protocol_problem(exc: Exception) -> str:
+    """What was wrong with the server's HTTP, on one short line (never the raw bytes it sent)."""
+    text = " ".join(str(exc).split())[:120]
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
 
 
 class HTTPStatusError(LLMError):
@@ -258,7 +315,7 @@ def _error_text(raw: bytes) -> str:
             text = error["message"]
         elif isinstance(error, str):
             text = error
-    except json.JSONDecodeError:
+    except ValueError:  # not JSON (or an integer beyond Python's digit limit): the body's start is shown
         pass
     text = " ".join(text.split())
     return text[:200] or "(empty body)"

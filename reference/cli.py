@@ -100,6 +100,8 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_INTERRUPTED
     forced_before, progress.FORCED = progress.FORCED, progress.FORCED or args.progress
     _depth += 1
+    if _depth == 1:
+        safe_streams()
     if _depth == 1 and threading.current_thread() is threading.main_thread():
         bounds.terminate_as_interrupt()
     try:
@@ -123,13 +125,28 @@ def main(argv: list[str] | None = None) -> int:
         files.discard_staged()
         if isinstance(exc, SystemExit):
             raise
-        if os.environ.get("LHREF_DEBUG"):
+        if os.environ.get("LHREF_DEBUG") and not expected_failure(exc):
             raise
         print(f"lhref: error: {error_line(exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
     finally:
         _depth -= 1
         progress.FORCED = forced_before
+
+
+def expected_failure(exc: BaseException) -> bool:
+    """A failure the command line words for a user (bad input, a dead server): no traceback, even with LHREF_DEBUG."""
+    from reference.llm import LLMError
+
+    return isinstance(exc, (CommandError, files.InputError, LLMError, OSError, UnicodeDecodeError, RecursionError,
+                            MemoryError))
+
+
+def safe_streams() -> None:
+    """Text a terminal's encoding cannot show (a '±' under LANG=C) is escaped, not a crash after the work is done."""
+    for stream in (sys.stdout, sys.stderr):
+        if stream is not None and hasattr(stream, "reconfigure") and stream.encoding.lower().replace("-", "") != "utf8":
+            stream.reconfigure(errors="backslashreplace")
 
 
 def error_line(exc: BaseException) -> str:

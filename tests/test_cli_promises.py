@@ -187,3 +187,164 @@ def test_tta_refuses_an_output_on_the_replayed_recording_and_two_outputs_on_one_
     one_error_line(lhref("tta", "--llm", f"replay:{copy}", "--svg", copy), "same file")
     one_error_line(lhref("tta", "--record", tmp_path / "x", "--svg", tmp_path / "." / "x"), "same file")
     assert copy.read_bytes() == DEMO.read_bytes()
+
+
+# --------------------------------------------------------------------------- network faults, worded
+
+
+class RawServer:
+    """A TCP server that answers every connection with ``reply`` (bytes), sent ``drip`` bytes at a time with
+    ``pause`` seconds between, then holds the connection (``hold``) or closes it."""
+
+    def __init__(self, reply: bytes, drip: int = 0, pause: float = 0.0, hold: bool = False) -> None:
+        self.reply, self.drip, self.pause, self.hold = reply, drip, pause, hold
+        self.sock = socket.socket()
+        self.sock.bind(("127.0.0.1", 0))
+        self.sock.listen(16)
+        self.url = f"openai:http://127.0.0.1:{self.sock.getsockname()[1]}/v1"
+        self.stop = threading.Event()
+        threading.Thread(target=self._serve, daemon=True).start()
+
+    def _serve(self) -> None:
+        while not self.stop.is_set():
+            try:
+                conn, _ = self.sock.accept()
+            except OSError:
+                return
+            threading.Thread(target=self._answer, args=(conn,), daemon=True).start()
+
+    def _answer(self, conn: socket.socket) -> None:
+        try:
+            conn.settimeout(1.0)
+            try:
+                conn.recv(1 << 20)  # the request (its start is enough)
+            except OSError:
+                pass
+            step = self.drip or len(self.reply)
+            for i in range(0, len(self.reply), step):
+                if self.stop.is_set():
+                    return
+                conn.sendall(self.reply[i:i + step])
+                time.sleep(self.pause)
+            while self.hold and not self.stop.is_set():
+                time.sleep(0.1)
+        except OSError:
+            pass
+        finally:
+            conn.close()
+
+    def close(self) -> None:
+        self.stop.set()
+        self.sock.close()
+
+
+def http(body: bytes, head: bytes = b"HTTP/1.1 200 OK\r\nContent-Type: application/json\r\n") -> bytes:
+    return head + b"Content-Length: " + str(len(body)).encode() + b"\r\n\r\n" + body
+
+
+ANSWER = json.dumps({"choices": [{"message": {"content": "Navigate(kitchen)"}}]}).encode()
+FAULTS = {
+    "bad-status-line": (b"HTTP/9 what\r\n\r\n", "not valid HTTP"),
+    "no-status-line": (b"garbage\r\n\r\n", "not valid HTTP"),
+    "incomplete-body": (b"HTTP/1.1 200 OK\r\nContent-Length: 500\r\n\r\n{\"choices\"", "not valid HTTP"),
+    "bad-chunking": (b"HTTP/1.1 200 OK\r\nTransfer-Encoding: chunked\r\n\r\nzz\r\nabc\r\n0\r\n\r\n", "not valid HTTP"),
+    "huge-header-line": (b"HTTP/1.1 200 OK\r\nX-Big: " + b"a" * 70_000 + b"\r\n\r\n", "not valid HTTP"),
+    "too-many-headers": (b"HTTP/1.1 200 OK\r\n" + b"".join(b"X-%d: 1\r\n" % i for i in range(150)) + b"\r\n",
+                         "not valid HTTP"),
+    "huge-number": (http(b'{"choices": [{"message": {"content": "a"}}], "usage": {"prompt_tokens": '
+                         + b"9" * 5000 + b"}}"), "not JSON"),
+    "not-json": (http(b"<html>hello</html>"), "not JSON"),
+}
+
+
+@pytest.mark.parametrize("fault", sorted(FAULTS))
+def test_a_server_that_breaks_http_is_one_worded_line(fault):
+    reply, words = FAULTS[fault]
+    server = RawServer(reply)
+    try:
+        proc = lhref("tta", "--split", "base", "--difficulty", "simple", "--task", "0", "--llm", server.url,
+                     "--model", "m", "--llm-timeout", "3", timeout=120)
+    finally:
+        server.close()
+    line = one_error_line(proc, words, "127.0.0.1")
+    assert "internal error" not in line
+
+
+@pytest.mark.parametrize("where", ["headers", "body"])
+def test_llm_timeout_is_a_deadline_for_the_whole_answer_even_when_it_drips(where):
+    """A server that sends one byte every 0.2 s never trips a read timeout; --llm-timeout 1 still ends each try."""
+    reply = http(ANSWER)
+    split = reply.index(b"\r\n\r\n") + 4
+    server = RawServer(reply, drip=1, pause=0.2) if where == "headers" else None
+    if where == "body":
+        server = RawServer(reply[:split] + reply[split:], drip=1, pause=0.2)
+    start = time.monotonic()
+    try:
+        proc = lhref("tta", "--split", "base", "--difficulty", "simple", "--task", "0", "--llm", server.url,
+                     "--model", "m", "--llm-timeout", "1", timeout=120)
+    finally:
+        server.close()
+    took = time.monotonic() - start
+    one_error_line(proc, "no answer from", "within 1 s")
+    assert took < 25, took  # three tries of 1 s each and their backoff, plus start-up; the drip alone takes 60 s
+
+
+@pytest.mark.parametrize("key", ["abc\ndef", "ключ", "tab\there", "x\x7f"])
+def test_an_api_key_no_header_can_carry_is_one_line_and_never_printed(key):
+    env_name = "LHREF_TEST_KEY"
+    env = {**os.environ, "PYTHONPATH": str(ROOT), env_name: key}
+    proc = subprocess.run([sys.executable, "-B", "-m", "reference", "tta", "--llm", "openai:http://127.0.0.1:9/v1",
+                           "--model", "m", "--api-key-env", env_name], capture_output=True, cwd=ROOT, env=env,
+                          timeout=120)
+    line = one_error_line(proc, "API key", env_name)
+    assert key not in line and key.encode() not in proc.stdout + proc.stderr
+
+
+@pytest.mark.parametrize("url", ["http://[::1", "http://127.0.0.1:0x50/v1", "http://127.0.0.1:99999", "http://a b",
+                                 "http://x\n/v1", "http://:80", "http://127.0.0.1:0"])
+def test_a_malformed_server_url_is_one_worded_line(url):
+    line = one_error_line(lhref("tta", "--llm", f"openai:{url}", "--model", "m"), "--llm openai:BASE_URL")
+    assert "internal error" not in line
+
+
+# --------------------------------------------------------------------------- values checked before any work
+
+
+@pytest.mark.parametrize("value", ["inf", "nan", "-1", "0", "1e300", "soon"])
+def test_llm_timeout_must_be_a_finite_positive_number_of_seconds(value):
+    one_error_line(lhref("tta", "--llm-timeout", value), "--llm-timeout")
+
+
+@pytest.mark.parametrize("growths, words", [("0,much", "'much'"), ("0,,1", "item 2"), ("0,", "item 2"),
+                                            ("inf", "finite"), ("nan", "finite"), ("-1", "at least 0")])
+def test_number_lists_are_checked_item_by_item(growths, words):
+    one_error_line(lhref("bench", "sensitivity", "--growths", growths), "--growths", words)
+    one_error_line(lhref("bench", "dahlia-sweep", "--values", growths), "--values", words)
+
+
+def test_fixtures_record_only_an_empty_name_records_nothing(tmp_path):
+    one_error_line(lhref("fixtures", "record", "--only", ""), "unknown recording ''")
+
+
+def test_golden_run_with_stdin_closed_is_one_line():
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.run([sys.executable, "-B", "-m", "reference", "golden", "run", "costs.norm"], cwd=ROOT, env=env,
+                          capture_output=True, timeout=60, stdin=None, preexec_fn=lambda: os.close(0))
+    one_error_line(proc, "stdin is closed")
+
+
+def test_text_an_ascii_terminal_cannot_show_is_escaped_not_a_crash(tmp_path):
+    """bench calibration prints '±' at the very end: under an ASCII-only locale it must still end with exit 0."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "LC_ALL": "C", "LANG": "C", "PYTHONUTF8": "0",
+           "PYTHONIOENCODING": "ascii", "PYTHONCOERCECLOCALE": "0"}
+    proc = subprocess.run([sys.executable, "-B", "-m", "reference", "bench", "calibration", "--seeds", "1", "--limit", "1"],
+                          capture_output=True, cwd=ROOT, env=env, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    assert b"\\xb1" in proc.stdout and proc.stderr == b""
+
+
+def test_lhref_debug_shows_no_traceback_for_an_ordinary_bad_input():
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "LHREF_DEBUG": "1"}
+    proc = subprocess.run([sys.executable, "-B", "-m", "reference", "tta", "--task", "99999"], capture_output=True,
+                          cwd=ROOT, env=env, timeout=60)
+    one_error_line(proc, "out of range")

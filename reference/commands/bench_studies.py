@@ -104,9 +104,7 @@ def _sensitivity(args) -> int:
 
     household_bench._check(args)
     growths = [0.0, HORIZON_GROWTH, 2 * HORIZON_GROWTH] if args.growths is None else \
-        [float(g) for g in args.growths.split(",")]
-    if any(not g >= 0 for g in growths):
-        raise CommandError("--growths must be non-negative numbers")
+        files.number_list(args.growths, "--growths")
     jobs = [(m, "base", "hard", i, seed, None, c, g) for m in METHODS for c in SENSITIVITY_CORRELATIONS
             for g in growths for i in _tasks("base", "hard", args.limit) for seed in range(args.seeds)]
     results = household_bench.run_jobs(jobs, args.workers, _llm_spec(args))

@@ -16,7 +16,7 @@ from reference import dahlia
 from reference.commands import CommandError
 from reference.commands.dahlia import BENCH_ORDER, TABLE3, TABLE4, _split, bench_rates
 from reference.dahlia_examples import EXAMPLE_SEEDS
-from reference.harness import progress
+from reference.harness import files, progress
 from reference.harness.tabletop import TabletopWorld, plan_interface, tabletop_env
 
 TOLERANCE_GRID = (0.25, 0.5, 0.75, 1.0, 1.5)
@@ -125,12 +125,7 @@ def _sweep(args) -> int:
     from llm_stub.tabletop import Mechanism, ScriptedTabletopLLM
     from reference.harness.llms import CheckedLLM
     _seeds(args.seeds)
-    try:
-        values = [float(v) for v in args.values.split(",") if v.strip()]
-    except ValueError:
-        raise CommandError(f"--values must be numbers, got {args.values!r}") from None
-    if not values or any(v < 0 for v in values):
-        raise CommandError("--values must be non-negative numbers")
+    values = files.number_list(args.values, "--values")
     tasks = TABLE3 if args.table == "table3" else TABLE4
     out = {}
     for value in values:

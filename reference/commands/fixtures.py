@@ -104,7 +104,7 @@ def _without_timings(value):
 
 def _record(args) -> int:
     jobs = REAL_RECORDINGS if args.real else RECORDINGS
-    if args.only and args.only not in jobs:
+    if args.only is not None and args.only not in jobs:  # '' names no recording: it must not mean "all"
         raise CommandError(f"unknown recording {args.only!r}; known: {', '.join(jobs)}")
     RECORDED.mkdir(parents=True, exist_ok=True)
     manifest = _manifest() if (RECORDED / "MANIFEST.json").exists() else {}

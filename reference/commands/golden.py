@@ -105,6 +105,8 @@ def _suite(name: str) -> golden.Suite:
 
 def _run(args) -> int:
     suite = _suite(args.suite)
+    if sys.stdin is None:  # started with its standard input closed (`<&-`)
+        raise CommandError("golden run reads input objects on stdin, and stdin is closed; give it a file or a pipe")
     for number, raw in enumerate(sys.stdin.buffer, start=1):
         if not raw.strip():
             continue

@@ -18,7 +18,7 @@ import sys
 import threading
 
 from reference.commands import CommandError
-from reference.harness import progress
+from reference.harness import files, progress
 
 
 def register(sub) -> None:
@@ -38,7 +38,7 @@ def register(sub) -> None:
                             help="requests the server decodes at once (its slots; default 1)")
         action.add_argument("--ctx", type=int, default=8192, help="context tokens per slot (default 8192)")
         action.add_argument("--threads", type=int, default=None, help="CPU threads (default: cores, at most 4)")
-        action.add_argument("--startup-timeout", type=float, default=120.0, metavar="SECONDS",
+        action.add_argument("--startup-timeout", type=files.seconds_arg, default=120.0, metavar="SECONDS",
                             help="give up when /v1/models does not answer within this (default 120)")
         if name == "run":
             action.add_argument("argv", nargs="+", metavar="COMMAND", help="the command, after --")

@@ -152,6 +152,39 @@ def seed_arg(text: str) -> int:
     return value
 
 
+MAX_SECONDS = 7 * 24 * 3600.0  # a week: longer than any wait a command should make, short enough for a timer
+
+
+def seconds_arg(text: str) -> float:
+    """argparse type: a finite number of seconds above 0, at most a week (``inf``, ``nan``, ``-1`` refused)."""
+    import argparse
+    import math
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text[:40]!r}") from None
+    if not math.isfinite(value) or not 0 < value <= MAX_SECONDS:
+        raise argparse.ArgumentTypeError(f"expected seconds above 0 and at most {MAX_SECONDS:g} (a week), "
+                                         f"got {text[:40]!r}")
+    return value
+
+
+def number_list(text: str, where: str, low: float | None = 0.0) -> list[float]:
+    """A comma-separated list of finite numbers (each at least ``low``); an empty item or a word is an InputError."""
+    import math
+    values = []
+    for i, item in enumerate(text.split(","), start=1):
+        try:
+            value = float(item)
+        except ValueError:
+            raise InputError(f"{where}: item {i} is {item.strip()[:40]!r}, not a number (give e.g. 0,0.2,0.4)") from None
+        if not math.isfinite(value) or (low is not None and value < low):
+            raise InputError(f"{where}: item {i} is {item.strip()}; expected a finite number"
+                             + (f" of at least {low:g}" if low is not None else ""))
+        values.append(value)
+    return values
+
+
 # --------------------------------------------------------------------------- writing
 
 def check_output_path(path, what: str = "output file") -> Path:

@@ -35,8 +35,9 @@ def add_llm_arguments(parser) -> None:
                         help=f"environment variable holding the API key for --llm openai:... (default "
                              f"{DEFAULT_KEY_ENV}; unset means no key, as local servers need; a VAR given here "
                              "must be set); the key is sent only as the Authorization header, never printed")
-    parser.add_argument("--llm-timeout", type=float, default=120.0, metavar="SECONDS",
-                        help="seconds to wait for one answer from --llm openai:... (default 120)")
+    parser.add_argument("--llm-timeout", type=files.seconds_arg, default=120.0, metavar="SECONDS",
+                        help="seconds one answer from --llm openai:... may take, from the request to the last byte, "
+                             "however slowly the server sends it (above 0, at most a week; default 120)")
     parser.add_argument("--llm-text-only", action="store_true",
                         help="for --llm openai:... with a model that reads text only: leave a request's images "
                              "(DAHLIA's reporter camera images) out of what is sent; the request and its recording "
@@ -53,11 +54,25 @@ def build_llm(args, scripted_factory) -> CheckedLLM:
 
 
 def openai_base_url(url: str) -> str:
-    """The base URL with ``/v1`` added when it has no path (``http://host:8080`` -> ``http://host:8080/v1``)."""
-    parts = urlsplit(url)
+    """The base URL with ``/v1`` added when it has no path (``http://host:8080`` -> ``http://host:8080/v1``).
+
+    Every way a URL can be malformed is one LLMError naming it: white space or control characters, a
+    scheme other than http(s), no host, an unclosed IPv6 bracket, a port that is not a number in 1-65535.
+    """
+    example = "such as http://127.0.0.1:8000/v1"
+    if any(c.isspace() or ord(c) < 32 or ord(c) == 127 for c in url):
+        raise LLMError(f"--llm openai:BASE_URL: the URL {url!r} holds white space or a control character")
+    try:
+        parts = urlsplit(url)
+        host, port = parts.hostname, parts.port
+    except ValueError as exc:  # "Invalid IPv6 URL", "Port could not be cast to integer value", "out of range"
+        raise LLMError(f"--llm openai:BASE_URL: {url!r} is not a valid URL ({exc}); give one {example}") from None
     if parts.scheme not in ("http", "https") or not parts.netloc:
-        raise LLMError(f"--llm openai:BASE_URL needs an http:// or https:// URL such as http://127.0.0.1:8000/v1, "
-                       f"got {url!r}")
+        raise LLMError(f"--llm openai:BASE_URL needs an http:// or https:// URL {example}, got {url!r}")
+    if not host:
+        raise LLMError(f"--llm openai:BASE_URL: {url!r} names no host; give one {example}")
+    if port == 0:
+        raise LLMError(f"--llm openai:BASE_URL: {url!r} has port 0; a server listens on a port in 1-65535")
     return url.rstrip("/") + "/v1" if parts.path.strip("/") == "" else url.rstrip("/")
 
 
