@@ -348,3 +348,72 @@ def test_lhref_debug_shows_no_traceback_for_an_ordinary_bad_input():
     proc = subprocess.run([sys.executable, "-B", "-m", "reference", "tta", "--task", "99999"], capture_output=True,
                           cwd=ROOT, env=env, timeout=60)
     one_error_line(proc, "out of range")
+
+
+# --------------------------------------------------------------------------- the docs' commands
+
+
+def documented_commands() -> list[tuple[str, str]]:
+    """Every `lhref ...` line of a code block in README.md and docs/index.md, with where it stands."""
+    import re
+    found = []
+    for doc in ("README.md", "docs/index.md"):
+        text = (ROOT / doc).read_text(encoding="utf-8")
+        for block in re.findall(r"```[a-z]*\n(.*?)```", text, flags=re.S):
+            joined = block.replace("\\\n", " ")
+            for line in joined.splitlines():
+                line = line.split("  #")[0].strip()
+                for part in line.split("&&"):
+                    part = part.strip().removeprefix(".venv/bin/")
+                    if part.startswith("lhref "):
+                        found.append((doc, part))
+    return found
+
+
+def test_the_docs_show_lhref_commands():
+    assert len(documented_commands()) >= 10
+
+
+@pytest.mark.parametrize("doc, line", documented_commands(), ids=lambda v: v if len(v) < 60 else v[:60])
+def test_every_documented_command_is_one_lhref_accepts(doc, line):
+    """Each command line in the README and docs/index.md parses: a renamed flag or command fails here."""
+    import shlex
+
+    from reference.cli import UsageError, build_parser
+    try:
+        build_parser().parse_args(shlex.split(line)[1:])
+    except UsageError as exc:
+        raise AssertionError(f"{doc}: {line}: {exc}") from None
+
+
+def test_the_first_commands_run_as_written_after_the_quick_start(tmp_path):
+    """The README's first lines, run with the venv's lhref, in a scratch folder: each exits 0 and writes its file."""
+    lhref_bin = Path(sys.executable).with_name("lhref")
+    if not lhref_bin.exists():
+        pytest.skip("lhref is not installed beside this Python (the Quick start's pip install -e puts it there)")
+    for line, made in [("lhref demo --svg demo.svg", "demo.svg"), ("lhref demo --fig2", None),
+                       ("lhref household export --split base --difficulty hard --task 3 --out scene.json",
+                        "scene.json")]:
+        assert ("README.md", line) in documented_commands() or any(line in c for _, c in documented_commands())
+        import shlex
+        proc = subprocess.run([str(lhref_bin), *shlex.split(line)[1:]], cwd=tmp_path, capture_output=True, timeout=300)
+        assert proc.returncode == 0, (line, proc.stderr)
+        assert made is None or (tmp_path / made).stat().st_size > 0
+
+
+def test_outputs_that_collide_are_refused_in_every_command_that_writes_two(tmp_path):
+    same = tmp_path / "same"
+    for args in (["dahlia", "--task", "A", "--record", same, "--render", same],
+                 ["bench", "table3", "--seeds", "1", "--record", same, "--svg", same],
+                 ["bench", "table5", "--seeds", "1", "--record", same, "--svg", same],
+                 ["bench", "table1", "--seeds", "1", "--record", same, "--svg", same]):
+        one_error_line(lhref(*args), "name the same file")
+    one_error_line(lhref("bench", "table3", "--svg", ""), "must name a file")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_golden_compare_refuses_a_file_over_the_input_cap_before_reading_it(tmp_path):
+    big = tmp_path / "big.jsonl"
+    with open(big, "wb") as out:
+        out.truncate(300 * 1024 * 1024)  # sparse: no disk is used
+    one_error_line(lhref("golden", "compare", "costs.norm", big, big), "larger than")

@@ -72,9 +72,9 @@ def _check(args) -> None:
     from reference.harness.bounds import cap_workers
     args.workers = cap_workers(args.workers)
     from reference.harness import files
-    for flag in ("record", "svg"):
-        if getattr(args, flag, None):
-            files.check_output_path(getattr(args, flag), f"--{flag} file")
+    from reference.harness.llms import replayed_file
+    files.check_paths({"--record": getattr(args, "record", None), "--svg": getattr(args, "svg", None)},
+                      {"--llm replay": replayed_file(args.llm)})
     if args.record and args.workers > 1:
         raise CommandError("--record needs --workers 1 (one process appends the calls in job order)")
     from llm_stub.household import ScriptedHouseholdLLM

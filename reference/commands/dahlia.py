@@ -15,6 +15,7 @@ from reference import dahlia
 from reference.commands import CommandError
 from reference.dahlia_examples import EXAMPLE_SEEDS
 from reference.harness import files, progress
+from reference.harness.llms import replayed_file
 from reference.harness.tabletop import make_llm, run_episode, tabletop_env
 
 TABLE3 = ("A", "B", "C", "D", "E", "F", "G", "H", "I", "J")
@@ -77,8 +78,7 @@ def register_bench(bench_subparsers) -> None:
 def _dahlia(args) -> int:
     if args.max_episodes < 1:
         raise CommandError(f"--max-episodes must be at least 1, got {args.max_episodes}")
-    if args.render:
-        files.check_output_dir(args.render, "--render folder")
+    files.check_paths({"--record": args.record, "--render": args.render}, {"--llm replay": replayed_file(args.llm)})
     llm = make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout,
                    text_only=args.llm_text_only)
     config = dahlia.Config(max_episodes=args.max_episodes, seed=args.seed)
@@ -177,8 +177,7 @@ def _bench(args) -> int:
     all_tasks = TABLE3 + TABLE4
     tasks = _split(args.tasks, all_tasks, "task")
     variants = _split(args.variants, BENCH_ORDER, "variant")
-    if args.svg:
-        files.check_output_path(args.svg, "--svg file")
+    files.check_paths({"--record": args.record, "--svg": args.svg}, {"--llm replay": replayed_file(args.llm)})
     make_llm(args.llm, args.model, None, args.api_key_env, args.llm_timeout,
              text_only=args.llm_text_only)  # a bad --llm is one line before anything runs
     factory = lambda: make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout,

@@ -152,10 +152,9 @@ def _gen(args) -> int:
 
 def _compare(args) -> int:
     suite = _suite(args.suite)
-    try:
-        expected, actual = args.expected.read_bytes().split(b"\n"), args.actual.read_bytes().split(b"\n")
-    except OSError as exc:
-        raise CommandError(f"cannot read {exc.filename}: {exc.strerror}") from None
+    # bounded reads: a file over the input cap (256 MiB) is refused before it is read, as every input is
+    expected = files.read_bytes(args.expected, "file of expected outputs").split(b"\n")
+    actual = files.read_bytes(args.actual, "file of the port's outputs").split(b"\n")
     result = golden_tools.compare(suite, expected, actual)
     for line, problem in result.differences:
         print(f"line {line}: {problem}")

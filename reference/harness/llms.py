@@ -47,6 +47,11 @@ def add_llm_arguments(parser) -> None:
                              "calls land in FILE only when the command succeeds (default: no recording)")
 
 
+def replayed_file(spec: str) -> str | None:
+    """The recording ``--llm replay:FILE`` reads (an input of the command, which no output may overwrite)."""
+    return spec[len("replay:"):] if spec.startswith("replay:") else None
+
+
 def build_llm(args, scripted_factory) -> CheckedLLM:
     """The LLM of ``args`` (see `add_llm_arguments`), wrapped for recording and metering; LLMError on a bad spec."""
     return make_llm(args.llm, args.model, args.record, scripted_factory, args.api_key_env,
