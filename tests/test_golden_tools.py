@@ -90,3 +90,12 @@ def test_compare_names_missing_lines_and_bad_json(tmp_path):
     assert "line 1: actual: not a JSON value" in proc.stdout and "expected has 2 lines, actual has 1" in proc.stdout
     missing = lhref("golden", "compare", "costs.norm", str(tmp_path / "e.jsonl"), str(tmp_path / "none.jsonl"))
     assert missing.returncode == 2 and "cannot read" in missing.stderr and "Traceback" not in missing.stderr
+
+
+def test_golden_list_counts_the_committed_cases_of_every_suite_without_generating_them():
+    from reference.commands.fixtures import _run
+    status, out, _ = _run(["golden", "list"])
+    rows = dict(line.split("\t") for line in out.splitlines())
+    assert status == 0 and set(rows) == set(golden.all_suites())
+    for name, count in rows.items():
+        assert int(count) == len(list((golden.DEFAULT_DIR / name).glob("*.json"))) > 0, name

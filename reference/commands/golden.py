@@ -60,8 +60,9 @@ def register(sub) -> None:
     compare.set_defaults(handler=_compare)
 
     listing = golden_sub.add_parser("list", help="list the suites and their case counts",
-                                    description="Print one line per suite: its name, a tab, and how many cases its "
-                                                "generator makes.")
+                                    description="Print one line per suite: its name, a tab, and how many cases it has "
+                                                "in fixtures/golden/ (what its generator makes: a fresh regen "
+                                                "reproduces them, tests/test_golden.py), without generating any.")
     listing.set_defaults(handler=_list)
 
 
@@ -163,6 +164,8 @@ def _compare(args) -> int:
 
 
 def _list(args) -> int:
-    for name, suite in golden.all_suites().items():
-        print(f"{name}\t{len(suite.cases())}")
+    """Each suite with the number of its committed cases (files in its folder), without generating any."""
+    for name in golden.all_suites():
+        folder = golden.DEFAULT_DIR / name
+        print(f"{name}\t{len(list(folder.glob('*.json'))) if folder.is_dir() else 0}")
     return 0
