@@ -70,3 +70,19 @@ def test_table_svg_charts_are_written(tmp_path, capsys):
     assert main(["bench", "table3", "--seeds", "1", "--tasks", "A,B", "--variants", "cap", "--svg", str(path)]) == 0
     labels = texts(path.read_text(encoding="utf-8"))
     assert labels[0].startswith("DAHLIA Table III") and "cap (ours)" in labels and "cap (paper)" in labels
+
+
+def test_a_zero_bar_is_drawn_paired_series_share_a_hue_and_long_labels_keep_their_size():
+    import re
+
+    from reference.pictures.charts import ZERO_BAR, bar_chart, grouped_bar_chart, series_colours
+    svg = bar_chart([("tta", 0.5), ("cot", 0.0), ("llm_mcts_oracle", 0.2)], "t", "brittleness")
+    heights = [float(h) for h in re.findall(r'<rect x="[\d.]+" y="[\d.]+" width="[\d.]+" height="([\d.]+)" '
+                                            r'fill="#', svg)]
+    assert ZERO_BAR in heights  # the 0 of cot is a thin bar on the axis, not a gap
+    assert re.search(r'font-size="11"[^>]*>llm_mcts_oracle</text>', svg)  # the chart widened instead of shrinking
+    ours, paper, other = series_colours(["full (ours)", "full (paper)", "cap (ours)"])
+    assert ours != paper and other not in (ours, paper)
+    assert all(int(paper[i:i + 2], 16) >= int(ours[i:i + 2], 16) for i in (1, 3, 5))  # the paper's is a tint
+    grouped = grouped_bar_chart(["A"], [("full (ours)", [0.0]), ("full (paper)", [40.0])], "t", "SR", "task")
+    assert f'height="{ZERO_BAR:.1f}" fill="{ours}"' in grouped and f'fill="{paper}"' in grouped
