@@ -86,3 +86,24 @@ def test_a_zero_bar_is_drawn_paired_series_share_a_hue_and_long_labels_keep_thei
     assert all(int(paper[i:i + 2], 16) >= int(ours[i:i + 2], 16) for i in (1, 3, 5))  # the paper's is a tint
     grouped = grouped_bar_chart(["A"], [("full (ours)", [0.0]), ("full (paper)", [40.0])], "t", "SR", "task")
     assert f'height="{ZERO_BAR:.1f}" fill="{ours}"' in grouped and f'fill="{paper}"' in grouped
+
+
+def test_scene_svg_has_metre_ticks_and_kitchen_fixtures_drawn_by_kind_with_their_readings():
+    from reference.pictures.scene import joint_reading, render_scene_svg
+    fixtures = [
+        {"id": 4, "kind": "drawer", "joint": "prismatic", "q": 0.05, "limits": [0.0, 0.16], "name": "drawer with obj_id 4",
+         "position": [0.5, -0.3, 0.0]},
+        {"id": 9, "kind": "knob", "joint": "revolute", "q": -0.785398, "limits": [-1.5708, 0.0],
+         "name": "top left burner knob with obj_id 9", "position": [0.7, 0.1, 0.0]},
+        {"id": 13, "kind": "light switch", "joint": "toggle", "on": True, "name": "light switch with obj_id 13",
+         "position": [0.45, -0.4, 0.0]},
+    ]
+    svg = render_scene_svg(fixtures, "Open the drawer.", "kitchen")
+    for tick in ("0.25", "0.50", "0.75", "-0.5", "0.0", "0.5"):
+        assert f">{tick}</text>" in svg, tick
+    assert "y (m), left to right" in svg and "x (m), top to bottom" in svg
+    assert joint_reading(fixtures[0]) == "0.050 m" and joint_reading(fixtures[1]) == "-0.79 rad (-45\u00b0)"
+    assert joint_reading(fixtures[2]) == "on"
+    assert "prismatic joint at 0.050 m, limits 0 to 0.16 m" in svg and "fixtures: joint and reading" in svg
+    assert 'fill="#c8a97e"' in svg and 'fill="#636363"' in svg and 'fill="#fdd835"' in svg  # wood, dial, lit
+    assert "stack level</text>" not in svg  # the heading names the joints, not levels alone
