@@ -23,7 +23,10 @@ def test_fig2_tree_svg_names_every_node_marks_visits_and_inserted_branches(tmp_p
     svg = path.read_text(encoding="utf-8")
     labels = texts(svg)
     assert labels[0] == "TTA* Fig. 2: Put the plate in the dishwasher."
-    assert "[0.0] Acquire(plate, fridge)" in labels and "visit 2: FAILED" in labels
+    assert "Acquire(plate, fridge)  \u00b7 visit 2: FAILED" in labels  # the subtask and its visit, compactly
+    hover = [t.text for t in ET.fromstring(svg).iter(f"{NS}title")]
+    assert "[0.0] Acquire(plate, fridge): visit 2: FAILED" in hover  # the node id on hover only
+    assert not any(label.startswith("[") for label in labels)
     assert [f"visit {i}" in " ".join(labels) for i in range(1, 8)] == [True] * 7
     boxes = [r for r in ET.fromstring(svg).iter(f"{NS}rect") if r.get("rx") == "6"]
     dashed = [r for r in boxes if r.get("stroke-dasharray")]
@@ -39,6 +42,22 @@ def test_tta_tree_svg_folds_unvisited_branches(tmp_path, capsys):
     assert main(["tta", "--task", "3", "--svg", str(path)]) == 0
     labels = texts(path.read_text(encoding="utf-8"))
     assert labels[0].startswith("TTA* on base/hard/0003") and any("folded" in t for t in labels)
+
+
+def test_a_task_tree_is_as_wide_as_its_depth_not_its_leaves(tmp_path, capsys):
+    """Depth first, one node a row: a hard task's tree (once 4,966 px wide) and a novel composition fit a page."""
+    for args in (["tta", "--task", "3"], ["tta", "--split", "novel_composition", "--task", "0"], ["demo"]):
+        path = tmp_path / "tree.svg"
+        assert main([*args, "--svg", str(path)]) == 0
+        root = ET.fromstring(path.read_text(encoding="utf-8"))
+        assert float(root.get("width")) <= 1000, (args, root.get("width"))
+        boxes = [r for r in root.iter(f"{NS}rect") if r.get("rx") == "6"]
+        rows = sorted({float(r.get("y")) for r in boxes})
+        assert len(rows) == len(boxes)  # one node a row
+    from reference.pictures.tree import render_tree_svg
+    from reference.task_tree import construct
+    wide = construct([[f"Acquire(plate, place_{i})"] for i in range(200)])  # 200 leaves side by side
+    assert float(ET.fromstring(render_tree_svg(wide, "wide", {})).get("width")) <= 800  # the legend's width
 
 
 def test_charts_have_title_axes_ticks_and_legend_and_all_zero_says_so():

@@ -46,6 +46,13 @@ class Canvas:
         self.parts.append(f'<text x="{x:.1f}" y="{y:.1f}" font-size="{size:g}" font-family="{FONT}" '
                           f'text-anchor="{anchor}"{_attrs(attributes)}>{escape(content)}</text>')
 
+    def begin_group(self, tooltip: str) -> None:
+        """Start a group whose ``<title>`` a viewer shows on hover; `end_group` closes it."""
+        self.parts.append(f"<g><title>{escape(tooltip)}</title>")
+
+    def end_group(self) -> None:
+        self.parts.append("</g>")
+
     def render(self) -> str:
         return (f'<svg xmlns="http://www.w3.org/2000/svg" width="{self.width:g}" height="{self.height:g}" '
                 f'viewBox="0 0 {self.width:g} {self.height:g}">\n<title>{escape(self.title)}</title>\n'
