@@ -417,3 +417,22 @@ def test_golden_compare_refuses_a_file_over_the_input_cap_before_reading_it(tmp_
     with open(big, "wb") as out:
         out.truncate(300 * 1024 * 1024)  # sparse: no disk is used
     one_error_line(lhref("golden", "compare", "costs.norm", big, big), "larger than")
+
+
+def test_a_long_benchmark_says_how_long_it_has_left_with_its_progress():
+    proc = lhref("bench", "table3", "--seeds", "1", "--tasks", "A,B", "--progress")
+    lines = proc.stderr.decode().splitlines()
+    assert proc.returncode == 0 and lines and all("left)" in line or "(done)" in line for line in lines), lines
+    assert lines[-1].endswith("(done)")
+    quiet = lhref("bench", "table3", "--seeds", "1", "--tasks", "A")
+    assert quiet.returncode == 0 and quiet.stderr == b""
+
+
+def test_the_estimate_follows_the_pace_of_the_steps_done():
+    from reference.harness.progress import Estimate
+    clock = iter([0.0, 10.0, 20.0, 40.0])
+    estimate = Estimate(4)
+    estimate.started, estimate.clock = next(clock), lambda: next(clock)
+    assert estimate.step() == "about 30 s left"  # 10 s a step, 3 to go
+    assert estimate.step() == "about 20 s left"
+    assert estimate.step(2) == "done"

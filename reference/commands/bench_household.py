@@ -116,11 +116,12 @@ def _chunk(work: tuple[list[tuple], tuple | None]) -> list[dict]:
 
 def run_jobs(jobs: list[tuple], workers: int, llm_spec: tuple | None = None) -> list[dict]:
     """Results in job order; contiguous chunks per worker, reassembled in order."""
+    estimate = progress.Estimate(len(jobs))
     if workers == 1:
         out = []
         for i, job in enumerate(jobs):
             out.append(_job(job, llm_spec))
-            progress.counter(f"episode {i + 1}/{len(jobs)}")
+            progress.counter(f"episode {i + 1}/{len(jobs)}, {estimate.step()}")
         progress.end_counter()
         return out
     import multiprocessing
@@ -135,7 +136,7 @@ def run_jobs(jobs: list[tuple], workers: int, llm_spec: tuple | None = None) -> 
     with multiprocessing.get_context("spawn").Pool(workers, initializer=ignore_interrupts) as pool:
         for done, part in enumerate(pool.imap(_chunk, [(c, llm_spec) for c in chunks])):  # imap keeps the order
             out += part
-            progress.counter(f"chunk {done + 1}/{len(chunks)}")
+            progress.counter(f"chunk {done + 1}/{len(chunks)}, {estimate.step(len(part))}")
     progress.end_counter()
     return out
 

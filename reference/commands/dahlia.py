@@ -142,9 +142,10 @@ def episode_account(number: int, episode) -> list[str]:
     return lines
 
 
-def bench_rates(tasks, variants, seeds: int, progress=None, llm_factory=None) -> dict:
+def bench_rates(tasks, variants, seeds: int, report=None, llm_factory=None) -> dict:
     """Success rate (%) per variant and task over seeds 0..seeds-1 (the scripted LLM unless llm_factory)."""
     rates: dict[str, dict[str, float]] = {}
+    estimate = progress.Estimate(len(variants) * len(tasks) * seeds)
     for variant in variants:
         rates[variant] = {}
         for task in tasks:
@@ -157,8 +158,8 @@ def bench_rates(tasks, variants, seeds: int, progress=None, llm_factory=None) ->
                     raise CommandError(f"{variant} {task} seed {seed}: {result.error}")
                 wins += success
             rates[variant][task] = round(100.0 * wins / seeds, 1)
-            if progress:
-                progress(f"{variant} {task}: {wins}/{seeds}")
+            if report:
+                report(f"{variant} {task}: {wins}/{seeds} ({estimate.step(seeds)})")
     return rates
 
 

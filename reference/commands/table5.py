@@ -59,20 +59,21 @@ def _check_seeds(seeds: int) -> None:
         raise CommandError(f"--seeds must be at least 1, got {seeds}")
 
 
-def table5_rates(tasks, seeds: int, progress=None, llm_factory=None) -> dict:
+def table5_rates(tasks, seeds: int, report=None, llm_factory=None) -> dict:
     """{"calvin": {task: {"planner_only": sr, "full": sr}}, "franka_kitchen": {...}} over seeds 0..seeds-1 (SR %)."""
     from reference.harness.kitchen import run_episode
     from reference.harness.tabletop import make_llm
     llm_factory = llm_factory or (lambda: make_llm("scripted"))
     result: dict[str, dict] = {}
+    estimate = progress.Estimate(sum(t in tasks for names in SUITES.values() for t in names) * len(VARIANTS) * seeds)
     for suite, names in SUITES.items():
         for task in (t for t in names if t in tasks):
             cell = {}
             for key, variant in VARIANTS.items():
                 wins = sum(run_episode(task, seed, variant, llm_factory())[1] for seed in range(seeds))
                 cell[key] = round(100.0 * wins / seeds, 1)
-                if progress:
-                    progress(f"{variant} {task}: {wins}/{seeds}")
+                if report:
+                    report(f"{variant} {task}: {wins}/{seeds} ({estimate.step(seeds)})")
             result.setdefault(suite, {})[task] = cell
     return result
 

@@ -38,3 +38,25 @@ def counter(text: str) -> None:
 def end_counter() -> None:
     if shown():
         print(file=sys.stderr, flush=True)
+
+
+class Estimate:
+    """The time a run of ``total`` steps has left, from the pace of the steps done so far.
+
+    Shown with the progress it belongs to (on a terminal, or with --progress): the first finished
+    step gives the first estimate, so a long benchmark says early how long it will take."""
+
+    def __init__(self, total: int) -> None:
+        import time
+        self.total, self.done, self.started, self.clock = total, 0, time.monotonic(), time.monotonic
+
+    def step(self, count: int = 1) -> str:
+        """Count ``count`` more steps done; the estimate as text (``about 1 min 20 s left``)."""
+        self.done += count
+        left = (self.clock() - self.started) / max(self.done, 1) * max(self.total - self.done, 0)
+        return "done" if self.done >= self.total else f"about {_duration(left)} left"
+
+
+def _duration(seconds: float) -> str:
+    seconds = round(seconds)
+    return f"{seconds} s" if seconds < 60 else f"{seconds // 60} min {seconds % 60} s"
