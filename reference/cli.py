@@ -102,8 +102,8 @@ def main(argv: list[str] | None = None) -> int:
     _depth += 1
     if _depth == 1:
         safe_streams()
-    if _depth == 1 and threading.current_thread() is threading.main_thread():
-        bounds.terminate_as_interrupt()
+    if _depth == 1 and threading.current_thread() is threading.main_thread() and not bounds.in_worker():
+        bounds.terminate_as_interrupt()  # a worker process keeps SIGTERM's default: its pool stops it that way
     try:
         status = int(args.handler(args) or 0)
         files.commit_staged()

@@ -69,7 +69,11 @@ def register(sub) -> None:
     record.set_defaults(handler=_record)
     verify = fixtures_sub.add_parser("verify", help="replay every recording and report any drift",
                                      description="Exit status 1 when a replay differs, a request is no longer "
-                                                 "recorded, or the scripted LLM now answers differently.")
+                                                 "recorded, or the scripted LLM now answers differently. The "
+                                                 "replays run --workers at a time (default: one per CPU); the "
+                                                 "report is in the same order for any count.")
+    verify.add_argument("--workers", type=int, default=None,
+                        help="replays run side by side in worker processes (default: the CPU count; 1: in this one)")
     verify.set_defaults(handler=_verify)
 
 
@@ -245,16 +249,49 @@ def verify_vector_transcripts(suites=("tta.episode", "dahlia.episode")) -> list[
 
 
 def _verify(args) -> int:
+    from reference.harness import bounds
     manifest = _manifest()
+    if args.workers is not None and args.workers < 1:
+        raise CommandError("--workers must be at least 1")
+    workers = bounds.cap_workers(args.workers or bounds.cpu_count())
+    # the longest replays first (by recording size), so that the last one to start is a short one
+    jobs = sorted(manifest, key=lambda name: -(RECORDED / manifest[name]["file"]).stat().st_size
+                  if (RECORDED / manifest[name]["file"]).exists() else 0)
+    found = dict(_verify_jobs([None, *jobs], workers))  # None: the vectors' transcripts, the longest of all
     problems = []
     for name, entry in sorted(manifest.items()):
-        found = verify_recording(name, entry)
-        print(f"{'DRIFT' if found else 'ok   '} {entry['file']}")
-        problems += found
-    vector_problems = verify_vector_transcripts()
-    print(f"{'DRIFT' if vector_problems else 'ok   '} tta.episode and dahlia.episode vector transcripts")
-    problems += vector_problems
+        print(f"{'DRIFT' if found[name] else 'ok   '} {entry['file']}")
+        problems += found[name]
+    print(f"{'DRIFT' if found[None] else 'ok   '} tta.episode and dahlia.episode vector transcripts")
+    problems += found[None]
     for problem in problems:
         print(f"  {problem}")
     print(f"fixtures verify: {len(problems)} problem(s)")
     return 1 if problems else 0
+
+
+def _verify_jobs(jobs: list, workers: int):
+    """(job, its problems) for every job, ``workers`` processes at a time (in this one when 1)."""
+    if workers == 1 or len(jobs) == 1:
+        yield from map(_verify_one, jobs)
+        return
+    import multiprocessing
+
+    from reference.harness.bounds import ignore_interrupts
+    pool = multiprocessing.get_context("spawn").Pool(workers, initializer=ignore_interrupts)
+    try:
+        yield from pool.imap_unordered(_verify_one, jobs)
+        pool.close()  # every job done: let the workers finish on their own
+    except BaseException:
+        pool.terminate()  # Ctrl-C or a failure: stop them now
+        raise
+    finally:
+        pool.join()
+
+
+def _verify_one(name: str | None) -> tuple[str | None, list[str]]:
+    if name is None:
+        return None, verify_vector_transcripts()
+    return name, verify_recording(name, _manifest()[name])
+
+

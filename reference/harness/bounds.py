@@ -26,6 +26,12 @@ def cap_workers(requested: int) -> int:
     return requested
 
 
+def in_worker() -> bool:
+    """True in a worker process of a multiprocessing pool (which runs commands in process, as fixtures verify)."""
+    multiprocessing = sys.modules.get("multiprocessing")
+    return multiprocessing is not None and multiprocessing.parent_process() is not None
+
+
 class Terminated(KeyboardInterrupt):
     """SIGTERM, raised where Ctrl-C would be, so the same clean-up runs: staged writes are discarded and a
     worker pool is stopped on the way out (the default action would kill the parent alone and leave its
