@@ -387,18 +387,26 @@ def test_every_documented_command_is_one_lhref_accepts(doc, line):
 
 
 def test_the_first_commands_run_as_written_after_the_quick_start(tmp_path):
-    """The README's first lines, run with the venv's lhref, in a scratch folder: each exits 0 and writes its file."""
+    """Every line of the README's "First commands" but the benchmark, run as written with the venv's lhref in a
+    scratch folder: each exits 0 and writes the file it names."""
+    import re
+    import shlex
     lhref_bin = Path(sys.executable).with_name("lhref")
     if not lhref_bin.exists():
         pytest.skip("lhref is not installed beside this Python (the Quick start's pip install -e puts it there)")
-    for line, made in [("lhref demo --svg demo.svg", "demo.svg"), ("lhref demo --fig2", None),
-                       ("lhref household export --split base --difficulty hard --task 3 --out scene.json",
-                        "scene.json")]:
-        assert ("README.md", line) in documented_commands() or any(line in c for _, c in documented_commands())
-        import shlex
-        proc = subprocess.run([str(lhref_bin), *shlex.split(line)[1:]], cwd=tmp_path, capture_output=True, timeout=300)
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    block = re.search(r"## First commands.*?```\n(.*?)```", readme, flags=re.S).group(1)
+    lines = [line.split("  #")[0].strip() for line in block.splitlines() if line.startswith("lhref ")]
+    assert len(lines) >= 5 and block.startswith(". .venv/bin/activate")
+    for line in lines:
+        if line.startswith("lhref bench "):
+            continue  # minutes long: its flags are checked by test_every_documented_command_is_one_lhref_accepts
+        argv = shlex.split(line)
+        proc = subprocess.run([str(lhref_bin), *argv[1:]], cwd=tmp_path, capture_output=True, timeout=300)
         assert proc.returncode == 0, (line, proc.stderr)
-        assert made is None or (tmp_path / made).stat().st_size > 0
+        for flag in ("--svg", "--out"):
+            if flag in argv:
+                assert (tmp_path / argv[argv.index(flag) + 1]).stat().st_size > 0, line
 
 
 def test_outputs_that_collide_are_refused_in_every_command_that_writes_two(tmp_path):
