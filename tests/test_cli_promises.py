@@ -444,3 +444,12 @@ def test_the_estimate_follows_the_pace_of_the_steps_done():
     assert estimate.step() == "about 30 s left"  # 10 s a step, 3 to go
     assert estimate.step() == "about 20 s left"
     assert estimate.step(2) == "done"
+
+
+@pytest.mark.parametrize("budget", ["seconds=1e300", "cpu_seconds=99999999999999999999", "steps=1e400",
+                                    "seconds=inf", "actions=-1"])
+def test_a_sandbox_budget_out_of_range_is_one_line(tmp_path, budget):
+    plan = tmp_path / "plan.py"
+    plan.write_text("x = 1\n", encoding="utf-8")
+    line = one_error_line(lhref("sandbox", "run", plan, "--task", "A", "--budget", budget), "--budget")
+    assert "internal error" not in line

@@ -36,6 +36,9 @@ def register(subparsers) -> None:
     plan.set_defaults(handler=_sandbox_run)
 
 
+MAX_BUDGET = 2 ** 53  # any count or size above this is no limit at all, and past what JSON carries exactly
+
+
 def parse_budgets(specs: list[str]) -> Budgets:
     """--budget NAME=VALUE overrides; a bad name or value is a one-line error."""
     values: dict[str, object] = {}
@@ -50,6 +53,9 @@ def parse_budgets(specs: list[str]) -> Budgets:
             raise CommandError(f"--budget {spec!r}: {raw!r} is not a number") from None
         if not value > 0 or value != value or value == float("inf"):
             raise CommandError(f"--budget {spec!r}: must be a positive finite number")
+        high = files.MAX_SECONDS if "seconds" in name else MAX_BUDGET
+        if value > high:  # the OS limits and the wall clock take far smaller values; huge ones would overflow
+            raise CommandError(f"--budget {spec!r}: at most {high:g}" + (" (a week)" if "seconds" in name else ""))
         values[name] = value
     return Budgets(**values)
 
