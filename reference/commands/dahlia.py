@@ -78,7 +78,8 @@ def register_bench(bench_subparsers) -> None:
 def _dahlia(args) -> int:
     if args.max_episodes < 1:
         raise CommandError(f"--max-episodes must be at least 1, got {args.max_episodes}")
-    files.check_paths({"--record": args.record, "--render": args.render}, {"--llm replay": replayed_file(args.llm)})
+    files.check_paths({"--record": args.record, "--render": args.render}, {"--llm replay": replayed_file(args.llm)},
+                      folders=frozenset({"--render"}))
     llm = make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout,
                    text_only=args.llm_text_only)
     config = dahlia.Config(max_episodes=args.max_episodes, seed=args.seed)

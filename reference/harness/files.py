@@ -207,9 +207,9 @@ def check_output_path(path, what: str = "output file") -> Path:
     return path
 
 
-def check_paths(outputs: dict, inputs: dict | None = None) -> None:
-    """Before any work: every output path can be written (`check_output_path`; a flag ending in ``/`` or named
-    ``--render`` is a folder), and no two of the command's paths, inputs and outputs alike, name one file.
+def check_paths(outputs: dict, inputs: dict | None = None, folders: frozenset = frozenset()) -> None:
+    """Before any work: every output path can be written (`check_output_path`, or `check_output_dir` for the
+    flags in ``folders``), and no two of the command's paths, inputs and outputs alike, name one file.
 
     ``outputs`` and ``inputs`` map a flag (``"--svg"``) to its path or None (not given). Two paths are the
     same file when they resolve alike (links followed) or, both existing, `os.path.samefile` says so.
@@ -218,7 +218,7 @@ def check_paths(outputs: dict, inputs: dict | None = None) -> None:
     given += [(flag, path, False) for flag, path in (inputs or {}).items() if path is not None]
     for flag, path, is_output in given:
         if is_output:
-            if flag == "--render":
+            if flag in folders:
                 check_output_dir(path, f"{flag} folder")
             else:
                 check_output_path(path, f"{flag} file")
