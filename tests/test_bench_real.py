@@ -120,7 +120,7 @@ def test_the_record_and_the_replayed_recording_may_not_be_one_file(tmp_path):
     before = recording.read_bytes()
     code, out, err = _run(["bench", "real", "--tasks", "1", "--llm", f"replay:{recording}", "--record",
                            str(recording)])
-    assert code == 2 and "name the same file" in err and recording.read_bytes() == before
+    assert code == 2 and "is the recording --llm replays" in err and recording.read_bytes() == before
 
 
 def test_bad_arguments_are_one_line_errors():

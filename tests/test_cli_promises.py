@@ -165,18 +165,20 @@ def test_ctrl_c_while_the_commands_load_is_one_line_never_a_traceback(after):
 def test_bench_real_refuses_to_record_into_the_recording_it_replays(tmp_path):
     copy = tmp_path / "demo.jsonl"
     copy.write_bytes(DEMO.read_bytes())
-    one_error_line(lhref("bench", "real", "--llm", f"replay:{copy}", "--record", copy), "same file")
+    one_error_line(lhref("bench", "real", "--llm", f"replay:{copy}", "--record", copy),
+                   "is the recording --llm replays")
     assert copy.read_bytes() == DEMO.read_bytes()
 
 
 def test_corpus_collect_refuses_to_write_over_a_source_or_its_recording(tmp_path):
     copy = tmp_path / "demo.jsonl"
     copy.write_bytes(DEMO.read_bytes())
-    one_error_line(lhref("corpus", "collect", copy, "--out", copy, "--llm", f"replay:{DEMO}"), "same file")
+    one_error_line(lhref("corpus", "collect", copy, "--out", copy, "--llm", f"replay:{DEMO}"),
+                   "is the source recording")
     link = tmp_path / "link.jsonl"
     link.symlink_to(copy)  # the same file under another name
     one_error_line(lhref("corpus", "collect", copy, "--out", tmp_path / "c.jsonl", "--record", link,
-                         "--llm", f"replay:{DEMO}"), "same file")
+                         "--llm", f"replay:{DEMO}"), f"--record {link} is the source recording")
     assert copy.read_bytes() == DEMO.read_bytes() and sorted(p.name for p in tmp_path.iterdir()) == [
         "demo.jsonl", "link.jsonl"]
 
@@ -184,7 +186,7 @@ def test_corpus_collect_refuses_to_write_over_a_source_or_its_recording(tmp_path
 def test_tta_refuses_an_output_on_the_replayed_recording_and_two_outputs_on_one_file(tmp_path):
     copy = tmp_path / "demo.jsonl"
     copy.write_bytes(DEMO.read_bytes())
-    one_error_line(lhref("tta", "--llm", f"replay:{copy}", "--svg", copy), "same file")
+    one_error_line(lhref("tta", "--llm", f"replay:{copy}", "--svg", copy), "is the recording --llm replays")
     one_error_line(lhref("tta", "--record", tmp_path / "x", "--svg", tmp_path / "." / "x"), "same file")
     assert copy.read_bytes() == DEMO.read_bytes()
 

@@ -74,7 +74,7 @@ def _check(args) -> None:
     from reference.harness import files
     from reference.harness.llms import replayed_file
     files.check_paths({"--record": getattr(args, "record", None), "--svg": getattr(args, "svg", None)},
-                      {"--llm replay": replayed_file(args.llm)})
+                      {"the recording --llm replays": replayed_file(args.llm)})
     if args.record and args.workers > 1:
         raise CommandError("--record needs --workers 1 (one process appends the calls in job order)")
     from llm_stub.household import ScriptedHouseholdLLM

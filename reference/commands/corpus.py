@@ -77,7 +77,7 @@ def _collect(args) -> int:
         raise CommandError("corpus collect needs a model: --llm openai:URL --model NAME (or replay:FILE)")
     replayed = args.llm[len("replay:"):] if args.llm.startswith("replay:") else None
     files.check_paths({"--out": args.out, "--record": args.record},
-                      {"--llm replay": replayed, **{f"recording {s}": s for s in args.sources}})
+                      {"the recording --llm replays": replayed, **{f"the source recording {s}": s for s in args.sources}})
     requests = pick_requests(_load(args.sources), args.per_purpose)
     if args.purposes is not None:
         wanted = [p.strip() for p in args.purposes.split(",")]
@@ -127,7 +127,7 @@ def _rates(args) -> int:
     rates, log = audit(_load([args.corpus]))
     table = {purpose: rate.as_dict() for purpose, rate in rates.items()}
     if args.log:
-        files.check_paths({"--log": args.log}, {"corpus": args.corpus})
+        files.check_paths({"--log": args.log}, {"the corpus read": args.corpus})
         files.atomic_write_text(args.log, "".join(json.dumps(e, sort_keys=True) + "\n" for e in log))
     if args.json:
         print(json.dumps({"corpus": args.corpus.name, "parse_rate": table}, sort_keys=True))

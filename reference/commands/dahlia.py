@@ -78,7 +78,7 @@ def register_bench(bench_subparsers) -> None:
 def _dahlia(args) -> int:
     if args.max_episodes < 1:
         raise CommandError(f"--max-episodes must be at least 1, got {args.max_episodes}")
-    files.check_paths({"--record": args.record, "--render": args.render}, {"--llm replay": replayed_file(args.llm)},
+    files.check_paths({"--record": args.record, "--render": args.render}, {"the recording --llm replays": replayed_file(args.llm)},
                       folders=frozenset({"--render"}))
     llm = make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout,
                    text_only=args.llm_text_only)
@@ -179,7 +179,7 @@ def _bench(args) -> int:
     all_tasks = TABLE3 + TABLE4
     tasks = _split(args.tasks, all_tasks, "task")
     variants = _split(args.variants, BENCH_ORDER, "variant")
-    files.check_paths({"--record": args.record, "--svg": args.svg}, {"--llm replay": replayed_file(args.llm)})
+    files.check_paths({"--record": args.record, "--svg": args.svg}, {"the recording --llm replays": replayed_file(args.llm)})
     make_llm(args.llm, args.model, None, args.api_key_env, args.llm_timeout,
              text_only=args.llm_text_only)  # a bad --llm is one line before anything runs
     factory = lambda: make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout,

@@ -83,7 +83,7 @@ def _table5(args) -> int:
     tasks = _tasks(args.tasks)
     from reference.harness import files
     from reference.harness.llms import replayed_file
-    files.check_paths({"--record": args.record, "--svg": args.svg}, {"--llm replay": replayed_file(args.llm)})
+    files.check_paths({"--record": args.record, "--svg": args.svg}, {"the recording --llm replays": replayed_file(args.llm)})
     from reference.harness.tabletop import make_llm
     make_llm(args.llm, args.model, None, args.api_key_env, args.llm_timeout,
              text_only=args.llm_text_only)  # a bad --llm: one line before anything runs

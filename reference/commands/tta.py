@@ -53,7 +53,7 @@ def check_outputs(args) -> None:
     outputs = {flag: getattr(args, attr, None) for flag, attr in
                (("--record", "record"), ("--trace", "trace"), ("--svg", "svg"), ("--dot", "dot"))}
     llm = getattr(args, "llm", "")
-    files.check_paths(outputs, {"--llm replay": llm[len("replay:"):] if llm.startswith("replay:") else None})
+    files.check_paths(outputs, {"the recording --llm replays": llm[len("replay:"):] if llm.startswith("replay:") else None})
 
 
 def check_task(split: str, difficulty: str, index: int) -> dict:

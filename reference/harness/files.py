@@ -211,8 +211,9 @@ def check_paths(outputs: dict, inputs: dict | None = None, folders: frozenset = 
     """Before any work: every output path can be written (`check_output_path`, or `check_output_dir` for the
     flags in ``folders``), and no two of the command's paths, inputs and outputs alike, name one file.
 
-    ``outputs`` and ``inputs`` map a flag (``"--svg"``) to its path or None (not given). Two paths are the
-    same file when they resolve alike (links followed) or, both existing, `os.path.samefile` says so.
+    ``outputs`` map a flag (``"--svg"``) to its path or None (not given); ``inputs`` map what an input is
+    (``"the recording --llm replays"``) to its path or None. Two paths are the same file when they resolve
+    alike (links followed) or, both existing, `os.path.samefile` says so.
     """
     given = [(flag, path, True) for flag, path in outputs.items() if path is not None]
     given += [(flag, path, False) for flag, path in (inputs or {}).items() if path is not None]
@@ -224,8 +225,12 @@ def check_paths(outputs: dict, inputs: dict | None = None, folders: frozenset = 
                 check_output_path(path, f"{flag} file")
     for i, (flag, path, is_output) in enumerate(given):
         for other, other_path, other_is_output in given[:i]:
-            if (is_output or other_is_output) and _same_file(path, other_path):
+            if not (is_output or other_is_output) or not _same_file(path, other_path):
+                continue
+            if is_output and other_is_output:
                 raise InputError(f"{other} and {flag} name the same file {path}; give them different files")
+            (output, written), read = ((other, other_path), flag) if other_is_output else ((flag, path), other)
+            raise InputError(f"{output} {written} is {read}; write it to another file")
 
 
 def _same_file(a, b) -> bool:
