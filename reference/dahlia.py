@@ -28,7 +28,7 @@ from reference.dahlia_examples import CURRICULUM, POOL, Example
 from reference.dahlia_report import Report, ReportError, parse_report, render_feedback
 from reference.llm import LLM, LLMError, LLMRequest, Message, chat
 from reference.rng import seeded_rng
-from reference.sandbox import Budgets, run_plan, undefined_names
+from reference.sandbox import Budgets, parse_quietly, run_plan, undefined_names
 from reference.sandbox.llm_meter import PlanLLMMeter
 
 
@@ -283,7 +283,7 @@ def _undefined(code: str, known: set[str]) -> list[str]:
 
 def _defines(source: str, name: str) -> bool:
     try:
-        tree = ast.parse(source)
+        tree = parse_quietly(source)
     except (SyntaxError, ValueError, RecursionError, MemoryError):
         return False
     return any(isinstance(n, ast.FunctionDef) and n.name == name for n in tree.body)

@@ -93,7 +93,7 @@ def test_sandbox_run_reports_every_outcome_and_exits_0(tmp_path, capsys, plan, s
     path = tmp_path / "plan.py"
     path.write_text(plan, encoding="utf-8")
     data = run_json(capsys, "sandbox", "run", str(path), "--task", "A", "--seed", "2", "--json")
-    assert set(data) == {"status", "error", "reason", "actions", "printed", "output", "objects"}
+    assert set(data) == {"status", "error", "reason", "actions", "printed", "output", "objects", "limits"}
     assert data["status"] == status and data["error"]["type"] == kind
     if status == "error" and kind == "ZeroDivisionError":
         assert data["actions"][0]["ok"] and data["error"]["line"] == 2

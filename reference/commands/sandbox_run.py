@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import sys
 
 from reference.commands import CommandError
 from reference.harness import files
@@ -78,9 +79,17 @@ def _sandbox_run(args) -> int:
                                "objects": {}}, sort_keys=True)
         print(text)
     else:
-        print(f"status: {outcome.reason}")
-        for a in outcome.actions:
-            print(f"  line {a['line']}: {a['call']}{tuple(a['args'])}" + ("" if a["ok"] else "  FAILED"))
+        lines = [f"status: {outcome.reason}"]
+        lines += [f"  line {a['line']}: {a['call']}{tuple(a['args'])}" + ("" if a["ok"] else "  FAILED")
+                  for a in outcome.actions]
         if outcome.printed:
-            print("printed:\n" + outcome.printed.rstrip())
+            lines.append("printed:\n" + outcome.printed.rstrip())
+        print(_printable("\n".join(lines)))
     return 0
+
+
+def _printable(text: str) -> str:
+    """The text as the terminal's encoding can carry it: what it cannot (a lone surrogate the plan printed, an
+    emoji on an ASCII terminal) as a backslash escape, so that any plan's output prints and the command exits 0."""
+    encoding = sys.stdout.encoding or "utf-8"
+    return text.encode(encoding, "backslashreplace").decode(encoding)

@@ -41,9 +41,9 @@ The package, one idea per module:
 """
 
 from reference.sandbox.budgets import Budgets
-from reference.sandbox.checker import METHODS, PlanRejected, check_plan, undefined_names
+from reference.sandbox.checker import METHODS, PlanRejected, check_plan, parse_quietly, undefined_names
 from reference.sandbox.llm_meter import PlanLLMMeter
 from reference.sandbox.run import STATUSES, SandboxResult, run_plan
 
 __all__ = ["Budgets", "METHODS", "PlanLLMMeter", "PlanRejected", "STATUSES", "SandboxResult", "check_plan",
-           "run_plan", "undefined_names"]
+           "parse_quietly", "run_plan", "undefined_names"]

@@ -16,6 +16,7 @@ class Budgets:
     printed: int = 20_000  # characters of captured print output
     code_chars: int = 50_000  # size of the plan text
     seconds: float = 10.0  # wall clock: the parent kills the plan's process group at this limit
+    host_cpu_seconds: float = 2.0  # CPU the host spends on the plan: checking it, its messages, its calls
     cpu_seconds: int = 10  # RLIMIT_CPU of the plan's process
     memory_bytes: int = 1 << 30  # RLIMIT_AS of the plan's process (address space)
     result_bytes: int = 1_000_000  # any one message from the plan's process: its result, one call's arguments

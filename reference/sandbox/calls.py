@@ -11,9 +11,11 @@ import ast
 from collections.abc import Callable
 
 from reference.sandbox.errors import PlanError, Return
-from reference.sandbox.values import Method
+from reference.sandbox.sizes import text_bytes
+from reference.sandbox.values import Method, stable_iterator
 
 WORK_BUILTINS = ("sorted", "min", "max", "sum", "set", "dict", "list", "tuple", "any", "all", "str")
+ITERATOR_BUILTINS = ("reversed", "enumerate", "zip")  # their iterators' own reprs hold an address
 
 
 class Provided:
@@ -27,7 +29,7 @@ class Provided:
     def __repr__(self) -> str:
         return f"<function {self.name}>"
 
-    def __call__(self, *args: object, **kwargs: object) -> object:
+    def __call__(self, /, *args: object, **kwargs: object) -> object:
         interp = self.interpreter
         if self.is_action:
             if interp.action_count >= interp.budgets.actions:
@@ -49,7 +51,7 @@ class PlanFunction:
     def __init__(self, interpreter: Calls, name: str, node: ast.AST, scope: list[dict], defaults: list) -> None:
         self.interpreter, self.name, self.node, self.scope, self.defaults = interpreter, name, node, scope, defaults
 
-    def __call__(self, *args: object, **kwargs: object) -> object:
+    def __call__(self, /, *args: object, **kwargs: object) -> object:
         return self.interpreter.call_plan_function(self, list(args), kwargs, getattr(self.node, "lineno", None))
 
     def __repr__(self) -> str:
@@ -62,7 +64,7 @@ class CapturedPrint:
     def __init__(self, interpreter: Calls) -> None:
         self.interpreter = interpreter
 
-    def __call__(self, *args: object, **kwargs: object) -> None:
+    def __call__(self, /, *args: object, **kwargs: object) -> None:
         self.interpreter.print_values(args)
 
     def __repr__(self) -> str:
@@ -94,6 +96,8 @@ class Calls:
         if isinstance(function, Method) and function.__name__ in ("sort", "index", "count", "remove"):
             self.check_text(function.__self__)  # comparing long strings or nested items is native work: bound it
         result = self.sized(self.guard(function, *args, **kwargs))
+        if any(function is self.builtins.get(name) for name in ITERATOR_BUILTINS):
+            return stable_iterator(result)
         if isinstance(function, Method):
             self.sized(function.__self__)  # a mutating method may have grown its object
         return result
@@ -102,9 +106,9 @@ class Calls:
         for a in args:
             self.check_text(a)
         text = " ".join(str(a) for a in args) + "\n"
-        self.printed_chars += len(text)
-        if self.printed_chars > self.budgets.printed:
-            raise self.exhaust("SizeLimitExceeded", f"the plan printed more than {self.budgets.printed} characters")
+        self.printed_bytes += text_bytes(text)
+        if self.printed_bytes > self.budgets.printed:
+            raise self.exhaust("SizeLimitExceeded", f"the plan printed more than {self.budgets.printed} bytes")
         self.printed.append(text)
 
     def check_string_method(self, method: Callable, args: list) -> None:

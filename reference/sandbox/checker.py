@@ -10,6 +10,7 @@ calls without defining them (DAHLIA's parse_function generates those).
 from __future__ import annotations
 
 import ast
+import warnings
 
 from reference.sandbox.budgets import Budgets
 from reference.sandbox.values import MathNamespace, PlanSet
@@ -61,7 +62,7 @@ def check_plan(code: str, protected: set[str], budgets: Budgets = Budgets()) -> 
     if len(code) > budgets.code_chars:
         raise PlanRejected(f"the plan is {len(code)} characters long; at most {budgets.code_chars}", None)
     try:
-        tree = ast.parse(code, mode="exec")
+        tree = parse_quietly(code)
     except SyntaxError as exc:
         raise PlanRejected(f"syntax error: {exc.msg}", exc.lineno) from None
     except (ValueError, RecursionError, MemoryError) as exc:  # null bytes; nesting too deep for the parser
@@ -78,6 +79,14 @@ def check_plan(code: str, protected: set[str], budgets: Budgets = Budgets()) -> 
         _check_node(node, protected, line)
         stack.extend((child, depth + 1) for child in ast.iter_child_nodes(node))
     return tree
+
+
+def parse_quietly(code: str) -> ast.Module:
+    """``ast.parse`` with Python's compile-time warnings turned off: a plan line such as ``1if x else 2`` would
+    otherwise write a SyntaxWarning to the host's stderr, once per line, as often as the plan likes."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return ast.parse(code, mode="exec")
 
 
 def _check_name(name: str, line: int | None) -> None:
@@ -150,7 +159,7 @@ def undefined_names(code: str, known: set[str]) -> list[str]:
 
     DAHLIA's parse_function (after Code as Policies) generates these helpers before the plan runs.
     """
-    tree = ast.parse(code)
+    tree = parse_quietly(code)
     defined = set(known) | set(plan_builtins()) | set(EXCEPTIONS)
     for node in ast.walk(tree):
         if isinstance(node, ast.FunctionDef):

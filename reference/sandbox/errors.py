@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-MESSAGE_CHARS = 500  # a PlanError's message is cut to this (a KeyError of a huge key stays one short line)
+from reference.sandbox.sizes import cut
+
+MESSAGE_BYTES = 500  # every error message is cut to this many bytes (a KeyError of a huge key stays one short line)
 
 
 class BudgetExceeded(BaseException):
@@ -17,8 +19,7 @@ class PlanError(Exception):
     """An error of the plan: what Python would have raised, as (type name, message, line)."""
 
     def __init__(self, type_name: str, message: str, line: int | None, exception_type: type | None = None) -> None:
-        if len(message) > MESSAGE_CHARS:
-            message = message[:MESSAGE_CHARS - 3] + "..."
+        message = cut(message, MESSAGE_BYTES)
         super().__init__(message)
         self.type_name, self.message, self.line = type_name, message, line
         self.exception_type = exception_type or Exception

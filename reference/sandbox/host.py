@@ -12,11 +12,13 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Mapping
+from contextlib import contextmanager
 
+from reference.sandbox.errors import MESSAGE_BYTES
+from reference.sandbox.sizes import cut, json_bytes
 from reference.sandbox.wire import plain
 
-LOGGED_ARGUMENT_CHARS = 1_000  # an action's logged arguments beyond this are summarised, not echoed
-MESSAGE_CHARS = 500  # error messages coming back from a callable are cut to this
+LOGGED_ARGUMENT_BYTES = 1_000  # an action's logged arguments beyond this (as ASCII-escaped JSON) are summarised
 
 
 class CallBudgetExceeded(BaseException):
@@ -30,17 +32,59 @@ class CallBudgetExceeded(BaseException):
         self.kind = kind
 
 
+class HostBudgetExceeded(Exception):
+    """The host's own limits for a plan (its deadline, its CPU) ran out while it worked for the plan."""
+
+    def __init__(self, kind: str, message: str) -> None:
+        super().__init__(message)
+        self.kind = kind
+
+
 class CallHost:
-    """Executes the plan's calls of provided callables, logs actions, enforces actions and the deadline."""
+    """Executes the plan's calls of provided callables, logs actions, enforces actions, the deadline and the
+    host's CPU budget: ``cpu_spent`` is the thread CPU the host has spent on this plan (``spending`` adds to it)."""
 
     def __init__(self, callables: Mapping[str, Callable], action_names: set[str], error_types: tuple[type, ...],
-                 max_actions: int, deadline: float, seconds: float) -> None:
+                 max_actions: int, deadline: float, seconds: float, cpu_seconds: float = float("inf")) -> None:
         self.callables, self.action_names, self.error_types = dict(callables), set(action_names), error_types
         self.max_actions, self.deadline, self.seconds = max_actions, deadline, seconds
+        self.cpu_seconds, self.cpu_spent, self.cpu_since = cpu_seconds, 0.0, None
         self.actions: list[dict] = []
 
+    @contextmanager
+    def spending(self):
+        """Count the host's thread CPU inside the block as the plan's (nested blocks count once)."""
+        if self.cpu_since is not None:
+            yield
+            return
+        self.cpu_since = time.thread_time()
+        try:
+            yield
+        finally:
+            self.cpu_spent += time.thread_time() - self.cpu_since
+            self.cpu_since = None
+
+    def spent(self) -> float:
+        """The host CPU spent on the plan so far, the running block included."""
+        running = 0.0 if self.cpu_since is None else time.thread_time() - self.cpu_since
+        return self.cpu_spent + running
+
+    def check(self) -> None:
+        """Raise HostBudgetExceeded when the deadline has passed or the host's CPU budget is spent."""
+        if time.monotonic() > self.deadline:
+            raise HostBudgetExceeded("TimeBudgetExceeded", f"the plan ran longer than {self.seconds} s")
+        if self.spent() > self.cpu_seconds:
+            raise HostBudgetExceeded("HostCpuBudgetExceeded", f"the host spent more than {self.cpu_seconds} s of "
+                                     "CPU on the plan")
+
     def call(self, name: str, args: list, kwargs: dict, line: int | None) -> tuple:
-        """One call: ("ret", value) | ("err", type name, message, "TypeError" | "Exception") | ("budget", kind, message)."""
+        """One call: ("ret", value) | ("err", type name, message, "TypeError" | "Exception") | ("budget", kind, message).
+
+        Its CPU (the callable's included) is the plan's host CPU."""
+        with self.spending():
+            return self._call(name, args, kwargs, line)
+
+    def _call(self, name: str, args: list, kwargs: dict, line: int | None) -> tuple:
         function = self.callables.get(name)
         if function is None:
             return ("err", "NameError", f"name {name!r} is not provided", "Exception")
@@ -64,19 +108,21 @@ class CallHost:
             reply = ("err", type(exc).__name__, _cut(f"{name}() failed: {exc}"), "Exception")
         if entry is not None and reply[0] != "ret":
             entry["ok"] = False
-        if reply[0] != "budget" and time.monotonic() > self.deadline:
-            return ("budget", "TimeBudgetExceeded", f"the plan ran longer than {self.seconds} s")
+        if reply[0] != "budget":
+            try:
+                self.check()
+            except HostBudgetExceeded as exc:
+                return ("budget", exc.kind, str(exc))
         return reply
 
 
 def _logged(value: object) -> object:
     data = plain(value)
-    text = repr(data)
-    if len(text) <= LOGGED_ARGUMENT_CHARS:
+    size = json_bytes(data)
+    if size <= LOGGED_ARGUMENT_BYTES:
         return data
-    return f"<{len(text)} characters, not logged: {text[:80]}...>"
+    return f"<{size} bytes, not logged: {cut(repr(data), 80)}>"
 
 
 def _cut(text: str) -> str:
-    text = text if len(text) <= MESSAGE_CHARS else text[:MESSAGE_CHARS - 3] + "..."
-    return text
+    return cut(text, MESSAGE_BYTES)

@@ -26,8 +26,9 @@ from collections.abc import Callable
 from reference.sandbox.budgets import Budgets
 from reference.sandbox.calls import Calls, CapturedPrint, Provided
 from reference.sandbox.checker import EXCEPTIONS, METHODS, check_plan, plan_builtins
-from reference.sandbox.errors import MESSAGE_CHARS, Break, BudgetExceeded, Continue, PlanError, Return
+from reference.sandbox.errors import MESSAGE_BYTES, Break, BudgetExceeded, Continue, PlanError, Return
 from reference.sandbox.expressions import Expressions
+from reference.sandbox.sizes import cut, text_bytes
 from reference.sandbox.statements import Statements
 from reference.sandbox.values import PlanSet
 
@@ -47,7 +48,7 @@ class Interpreter(Statements, Expressions, Calls):
         self.steps, self.depth, self.action_count = 0, 0, 0
         self.exhausted: BudgetExceeded | None = None
         self.printed: list[str] = []
-        self.printed_chars = 0
+        self.printed_bytes = 0  # of the ASCII-escaped JSON form (reference.sandbox.sizes)
         self.deadline = time.monotonic() + budgets.seconds
         self.globals: dict[str, object] = {}
         self.line: int | None = None
@@ -123,7 +124,7 @@ class Interpreter(Statements, Expressions, Calls):
 
     # ----------------------------------------------------------------- Python's errors
 
-    def guard(self, function: Callable, *args: object, **kwargs: object) -> object:
+    def guard(self, function: Callable, /, *args: object, **kwargs: object) -> object:
         """Run a Python operation for the plan, turning Python's own errors into PlanErrors."""
         try:
             return function(*args, **kwargs)
@@ -169,7 +170,7 @@ def execute(job: dict, channel_factory) -> dict:
         status, error = "budget_exceeded", {"type": "MemoryBudgetExceeded", "message": "the plan ran out of its "
                                             f"memory budget ({budgets.memory_bytes} bytes)", "line": interpreter.line}
     except Exception as exc:  # a failure of the sandbox itself: still a result, never a crash
-        status, error = "error", {"type": type(exc).__name__, "message": f"sandbox failure: {str(exc)[:200]}",
+        status, error = "error", {"type": type(exc).__name__, "message": cut(f"sandbox failure: {str(exc)[:200]}", 300),
                                   "line": interpreter.line}
     finally:
         sys.setrecursionlimit(old_limit)
@@ -191,5 +192,5 @@ def _message(exc: BaseException) -> str:
     if isinstance(exc, KeyError) and exc.args:
         key = exc.args[0]
         text = repr(key) if isinstance(key, (str, int, float, bool, type(None))) else f"<a {type(key).__name__} key>"
-        return text[:MESSAGE_CHARS]
-    return str(exc)[:MESSAGE_CHARS]
+        return cut(text, MESSAGE_BYTES)
+    return cut(str(exc)[:MESSAGE_BYTES], MESSAGE_BYTES)

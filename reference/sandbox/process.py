@@ -29,8 +29,10 @@ import time
 from pathlib import Path
 
 from reference.sandbox import wire
-from reference.sandbox.host import CallHost
+from reference.sandbox.errors import MESSAGE_BYTES
+from reference.sandbox.host import CallHost, HostBudgetExceeded
 from reference.sandbox.interpreter import execute
+from reference.sandbox.sizes import cut
 from reference.sandbox.wire import decode_call, decode_reply, encode_call, encode_reply
 
 MEMORY_EXIT = 3  # the child's exit status when even its result could not be built for lack of memory
@@ -75,7 +77,12 @@ class InProcessChannel:
 
     def __call__(self, name: str, args: list, kwargs: dict, line: int | None) -> tuple:
         payload = encode_call(self.interpreter, self.budgets, name, args, kwargs)
-        reply = self.host.call(name, *decode_call(payload), line)
+        try:
+            with self.host.spending():
+                decoded = decode_call(payload, self.budgets.sequence, self.host.check)
+        except HostBudgetExceeded as exc:
+            return ("budget", exc.kind, str(exc))
+        reply = self.host.call(name, *decoded, line)
         return decode_reply(wire.parse(wire.frame(encode_reply(reply))[wire.HEADER.size:]))
 
 
@@ -156,6 +163,11 @@ class Zygote:
             self.process.kill()
 
     def run(self, job: dict, host: CallHost, budgets) -> dict:
+        """One plan in the current worker (a new one if needed); all the host's CPU meanwhile is the plan's."""
+        with host.spending():
+            return self._run(job, host, budgets)
+
+    def _run(self, job: dict, host: CallHost, budgets) -> dict:
         worker = self._worker(budgets.memory_bytes)
         try:
             worker.plan.sendall(wire.frame({"t": "job", **job}))
@@ -234,6 +246,7 @@ class _Watch:
         self.output = bytearray()
         self.printed: list[str] = []
         self.steps = 0
+        self.limits: dict = {}  # limits in force that an inherited one lowered below the plan's budgets
         self.final: dict | None = None
         self.verdict: dict | None = None  # set when the host ends the plan (deadline, oversize, garbage)
 
@@ -282,17 +295,25 @@ class _Watch:
         if not data:
             return False
         try:
+            with self.host.spending():
+                self._messages(data)
+                self.host.check()
+        except HostBudgetExceeded as exc:  # the deadline or the host's CPU budget, met while working for the plan
+            self.verdict = _outcome("budget_exceeded", exc.kind, f"{exc} (its process was killed)")
+        return True
+
+    def _messages(self, data: bytes) -> None:
+        try:
             messages = self.reader.feed(data)
         except wire.WireError as exc:
             self.verdict = (_outcome("budget_exceeded", "ResultSizeExceeded", str(exc)) if exc.too_big else
                             _outcome("error", "SandboxProtocolError", f"the plan's process sent {exc}"))
-            return True
+            return
         for message in messages:
             if self.final is None and self.verdict is None:
                 self._handle(message)
         if self.final is not None and (messages[-1] is not self.final or self.reader.buffer):
             self.verdict = _outcome("error", "SandboxProtocolError", "the plan's process sent more after its result")
-        return True
 
     def _handle(self, message: dict) -> None:
         kind = message.get("t")
@@ -304,13 +325,18 @@ class _Watch:
         if kind == "done":
             self.final = message
             return
+        if kind == "limits" and isinstance(message.get("limits"), dict):
+            self.limits = {k: v for k, v in message["limits"].items() if k in ("memory_bytes", "cpu_seconds")
+                           and isinstance(v, int)}
+            return
         if kind != "call" or not isinstance(message.get("name"), str):
             self.verdict = _outcome("error", "SandboxProtocolError", "the plan's process sent an unknown message")
             return
         try:
-            args, kwargs = decode_call(message.get("args"))
-        except (wire.WireError, TypeError, ValueError):
-            self.verdict = _outcome("error", "SandboxProtocolError", "the plan's process sent unreadable arguments")
+            args, kwargs = decode_call(message.get("args"), self.budgets.sequence, self.host.check)
+        except wire.WireError as exc:
+            self.verdict = _outcome("error", "SandboxProtocolError", f"the plan's process sent unreadable arguments: "
+                                    f"{exc}")
             return
         line = message.get("line") if isinstance(message.get("line"), int) else None
         reply = self.host.call(message["name"], args, kwargs, line)
@@ -320,15 +346,15 @@ class _Watch:
             pass  # the plan process is gone; its exit status tells why
 
     def _outcome(self, status) -> dict:
-        output = self.output.decode("utf-8", "replace")
+        output = cut(self.output.decode("utf-8", "replace"), self.budgets.output_bytes)
         if self.verdict is not None:
             outcome = self.verdict
         elif self.final is not None and self.final.get("status") in ("ok", "error", "budget_exceeded"):
             outcome = {"status": self.final["status"], "error": _clean_error(self.final.get("error"))}
         else:
             outcome = _death(status)
-        printed = "".join(self.printed)[:self.budgets.printed]
-        return {**outcome, "printed": printed, "steps": self.steps, "output": output}
+        printed = cut("".join(self.printed), self.budgets.printed, "")
+        return {**outcome, "printed": printed, "steps": self.steps, "output": output, "limits": self.limits}
 
 
 def _clean_error(error) -> dict | None:
@@ -337,7 +363,8 @@ def _clean_error(error) -> dict | None:
     if not isinstance(error, dict):
         return {"type": "SandboxProtocolError", "message": "unreadable error", "line": None}
     line = error.get("line")
-    return {"type": str(error.get("type"))[:100], "message": str(error.get("message"))[:500],
+    return {"type": cut(str(error.get("type"))[:100], 100), "message": cut(str(error.get("message"))[:MESSAGE_BYTES],
+                                                                         MESSAGE_BYTES),
             "line": line if isinstance(line, int) else None}
 
 

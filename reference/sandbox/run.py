@@ -9,9 +9,12 @@ from dataclasses import asdict, dataclass, field
 from reference.sandbox import process
 from reference.sandbox.budgets import Budgets
 from reference.sandbox.checker import EXCEPTIONS, PlanRejected, check_plan, plan_builtins
+from reference.sandbox.errors import MESSAGE_BYTES
 from reference.sandbox.host import CallHost
+from reference.sandbox.sizes import cut
 
 STATUSES = ("ok", "rejected", "error", "budget_exceeded")
+REASON_BYTES = 300
 
 
 @dataclass
@@ -23,6 +26,9 @@ class SandboxResult:
     steps: int = 0
     output: str = ""  # what the plan's process itself wrote to its stdout/stderr (capped; normally empty)
     isolation: str = "process"  # "process" (child under OS limits) or "in-process" (the fallback)
+    host_cpu_seconds: float = 0.0  # thread CPU the host spent on the plan (machine-dependent: not in as_dict)
+    limits: dict = field(default_factory=dict)  # {"memory_bytes", "cpu_seconds"} in force where an inherited OS
+    # limit was lower than the plan's budget; empty otherwise
 
     @property
     def reason(self) -> str:
@@ -31,12 +37,11 @@ class SandboxResult:
             return self.status
         where = f" at line {self.error['line']}" if self.error.get("line") else ""
         text = f"{self.status}: {self.error['type']}{where}: {self.error['message']}"
-        text = " ".join(text.split())
-        return text if len(text) <= 300 else text[:297] + "..."
+        return cut(" ".join(text.split()), REASON_BYTES)
 
     def as_dict(self) -> dict:
         return {"status": self.status, "error": self.error, "actions": self.actions, "printed": self.printed,
-                "steps": self.steps, "reason": self.reason}
+                "steps": self.steps, "reason": self.reason, "limits": self.limits}
 
 
 def run_plan(code: str, callables: Mapping[str, Callable], action_names: set[str] = frozenset(),
@@ -54,12 +59,14 @@ def run_plan(code: str, callables: Mapping[str, Callable], action_names: set[str
     """
     builtins = plan_builtins()
     protected = set(callables) | set(builtins) | set(EXCEPTIONS)
+    host = CallHost(callables, set(action_names), tuple(error_types), budgets.actions, float("inf"), budgets.seconds,
+                    budgets.host_cpu_seconds)
     try:
-        check_plan(code, protected, budgets)
+        with host.spending():
+            check_plan(code, protected, budgets)
     except PlanRejected as exc:
-        return SandboxResult("rejected", {"type": "PlanRejected", "message": str(exc), "line": exc.line},
-                             isolation=isolation)
-    host = CallHost(callables, set(action_names), tuple(error_types), budgets.actions, float("inf"), budgets.seconds)
+        return SandboxResult("rejected", {"type": "PlanRejected", "message": cut(str(exc), MESSAGE_BYTES),
+                                          "line": exc.line}, isolation=isolation, host_cpu_seconds=host.cpu_spent)
     job = {"code": code, "budgets": asdict(budgets), "callables": sorted(callables), "actions": sorted(action_names)}
     if llm_meter is not None:
         llm_meter.arm(budgets.llm_calls, budgets.llm_prompt_chars)
@@ -69,4 +76,4 @@ def run_plan(code: str, callables: Mapping[str, Callable], action_names: set[str
         if llm_meter is not None:
             llm_meter.disarm()
     return SandboxResult(outcome["status"], outcome["error"], host.actions, outcome["printed"], outcome["steps"],
-                         outcome.get("output", ""), isolation)
+                         outcome.get("output", ""), isolation, host.cpu_spent, outcome.get("limits", {}))

@@ -101,11 +101,43 @@ class Method:
     def __init__(self, owner: object, name: str, function: Callable) -> None:
         self.__self__, self.__name__, self._function = owner, name, function
 
-    def __call__(self, *args: object, **kwargs: object) -> object:
+    def __call__(self, /, *args: object, **kwargs: object) -> object:
         return self._function(*args, **kwargs)
 
     def __repr__(self) -> str:
         return f"<built-in method {self.__name__} of {type(self.__self__).__name__} object>"
+
+
+class PlanIterator:
+    """An iterator a builtin returned (``reversed``, ``enumerate``, ``zip``) as a plan sees it: it iterates as the
+    builtin's own and prints as ``<enumerate object>``, without the address Python's repr would show. Its class
+    is named after the wrapped iterator's, so that error messages name the type as Python does."""
+
+    __slots__ = ("_iterator",)
+
+    def __init__(self, iterator) -> None:
+        self._iterator = iterator
+
+    def __iter__(self) -> PlanIterator:
+        return self
+
+    def __next__(self) -> object:
+        return next(self._iterator)
+
+    def __repr__(self) -> str:
+        return f"<{type(self).__name__} object>"
+
+
+_ITERATOR_CLASSES: dict[str, type] = {}
+
+
+def stable_iterator(iterator) -> PlanIterator:
+    """The iterator wrapped in the `PlanIterator` class of its type's name (made once per name)."""
+    name = type(iterator).__name__
+    cls = _ITERATOR_CLASSES.get(name)
+    if cls is None:
+        cls = _ITERATOR_CLASSES[name] = type(name, (PlanIterator,), {"__slots__": (), "__module__": "builtins"})
+    return cls(iterator)
 
 
 class MathNamespace:

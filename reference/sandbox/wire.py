@@ -6,8 +6,16 @@ as they left: a tuple stays a tuple, a dict keeps its non-string keys, a float
 may be infinite or NaN (the API then refuses it with its typed error), a set is
 a `PlanSet`. Anything else (a plan function, a provided callable) travels as
 `Opaque`, which keeps only its repr. Encoding is bounded: a value with more
-than ``max_nodes`` parts, deeper than ``MAX_DEPTH`` or containing itself is
-refused before a byte is written; decoding never evaluates anything.
+than ``max_nodes`` parts or (at least) ``max_bytes`` bytes, deeper than ``MAX_DEPTH``
+or containing itself is refused before a byte is written.
+
+Decoding runs in the host, where no OS limit applies, on bytes a plan chose, so
+its work is linear in the message by construction: it never evaluates anything,
+counts nodes and depth as it goes (not after), calls a ``check`` (the deadline,
+the host's CPU budget) every ``CHECK_EVERY`` nodes, and builds a dict or set only
+from keys of which no more than ``MAX_EQUAL_HASHES`` share one hash value, so that
+no insertion compares a key with more than that many others. An `Opaque` stand-in
+is equal only to itself and hashes by identity: stand-ins never collide.
 """
 
 from __future__ import annotations
@@ -22,6 +30,9 @@ from reference.sandbox.values import PlanSet
 
 MAX_DEPTH = 64
 HEADER = struct.Struct(">I")
+CHECK_EVERY = 1024  # decoded nodes between two calls of the decoder's check (deadline, host CPU)
+MAX_EQUAL_HASHES = 8  # keys of one dict or set that may share a hash value (-1 and -2 do in CPython)
+OPAQUE_CHARS = 200  # the repr an opaque value keeps
 
 
 class WireError(ValueError):
@@ -33,7 +44,9 @@ class WireError(ValueError):
 
 
 class Opaque:
-    """A non-data value that crossed the pipe: only its (address-free) repr survives."""
+    """A non-data value that crossed the pipe: only its (address-free) repr survives.
+
+    Equal only to itself, hashed by identity: a set of stand-ins that print alike costs the host no comparisons."""
 
     __slots__ = ("text",)
 
@@ -43,23 +56,24 @@ class Opaque:
     def __repr__(self) -> str:
         return self.text
 
-    def __eq__(self, other: object) -> bool:
-        return isinstance(other, Opaque) and other.text == self.text
 
-    def __hash__(self) -> int:
-        return len(self.text)
+def encode(value: object, max_nodes: int, max_bytes: int | None = None) -> object:
+    """A JSON-able tagged form of a plan value; WireError when it is too big, too deep or cyclic.
 
-
-def encode(value: object, max_nodes: int) -> object:
-    """A JSON-able tagged form of a plan value; WireError when it is too big, too deep or cyclic."""
-    budget = [max_nodes, max_nodes]
+    ``max_bytes`` bounds the JSON text from below as the value is walked (a string counts its characters): a
+    list holding one long string many times is refused here, before its JSON form is built in memory."""
+    budget = [max_nodes, max_nodes, max_bytes if max_bytes is not None else -1]
     return _encode(value, budget, 0, set())
 
 
-def _encode(value, budget: list[int], depth: int, active: set[int]):
+def _encode(value, budget: list, depth: int, active: set[int]):
     budget[0] -= 1
     if budget[0] < 0:
         raise WireError(f"a value of more than {budget[1]} parts", too_big=True)
+    if budget[2] >= 0:
+        budget[2] -= _least_bytes(value)
+        if budget[2] < 0:
+            raise WireError("a value larger than the message budget in bytes", too_big=True)
     if value is None or isinstance(value, (bool, str)):
         return value
     if isinstance(value, int):
@@ -67,7 +81,7 @@ def _encode(value, budget: list[int], depth: int, active: set[int]):
     if isinstance(value, float):
         return value if math.isfinite(value) else {"F": repr(value)}
     if not isinstance(value, (list, tuple, dict, PlanSet)):
-        return {"O": repr(value)[:200]}
+        return {"O": repr(value)[:OPAQUE_CHARS]}
     if depth >= MAX_DEPTH:
         raise WireError(f"a value nested deeper than {MAX_DEPTH} levels")
     if id(value) in active:
@@ -83,25 +97,69 @@ def _encode(value, budget: list[int], depth: int, active: set[int]):
         active.discard(id(value))
 
 
-def decode(data: object) -> object:
-    """The inverse of `encode`; WireError for anything `encode` cannot have produced."""
-    if data is None or isinstance(data, (bool, str, int, float)):
-        return data
-    if isinstance(data, list):
-        return [decode(v) for v in data]
-    if isinstance(data, dict) and len(data) == 1:
-        (tag, body), = data.items()
-        if tag == "T" and isinstance(body, list):
-            return tuple(decode(v) for v in body)
-        if tag == "S" and isinstance(body, list):
-            return PlanSet(decode(v) for v in body)
-        if tag == "D" and isinstance(body, list) and all(isinstance(p, list) and len(p) == 2 for p in body):
-            return {decode(k): decode(v) for k, v in body}
-        if tag == "F" and body in ("inf", "-inf", "nan"):
-            return float(body)
-        if tag == "O" and isinstance(body, str):
-            return Opaque(body)
-    raise WireError("not a value of the sandbox wire format")
+def _least_bytes(value: object) -> int:
+    """A lower bound of the bytes of one node's JSON form (its separator included)."""
+    if isinstance(value, str):
+        return len(value) + 3
+    if isinstance(value, int) and not isinstance(value, bool):
+        return value.bit_length() * 3 // 10 + 1
+    return 2
+
+
+def decode(data: object, max_nodes: int = 1 << 30, check=None) -> object:
+    """The inverse of `encode`; WireError for anything `encode` cannot have produced, and for more than
+    ``max_nodes`` nodes, depth beyond ``MAX_DEPTH`` or keys whose hashes collide. ``check()`` is called every
+    `CHECK_EVERY` nodes and may raise to stop the decoding (its exception passes through)."""
+    return _Decoder(max_nodes, check).value(data, 0)
+
+
+class _Decoder:
+    """One message's decoding, with its node count (linear work in the message by construction)."""
+
+    def __init__(self, max_nodes: int, check) -> None:
+        self.left, self.max_nodes, self.check = max_nodes, max_nodes, check
+
+    def value(self, data: object, depth: int) -> object:
+        self.left -= 1
+        if self.left < 0:
+            raise WireError(f"a value of more than {self.max_nodes} parts", too_big=True)
+        if self.check is not None and self.left % CHECK_EVERY == 0:
+            self.check()
+        if data is None or isinstance(data, (bool, str, int, float)):
+            return data
+        if depth > MAX_DEPTH:
+            raise WireError(f"a value nested deeper than {MAX_DEPTH} levels")
+        if isinstance(data, list):
+            return [self.value(v, depth + 1) for v in data]
+        if isinstance(data, dict) and len(data) == 1:
+            (tag, body), = data.items()
+            if tag == "T" and isinstance(body, list):
+                return tuple(self.value(v, depth + 1) for v in body)
+            if tag == "S" and isinstance(body, list):
+                return PlanSet(self.keys([self.value(v, depth + 1) for v in body]))
+            if tag == "D" and isinstance(body, list) and all(isinstance(p, list) and len(p) == 2 for p in body):
+                pairs = [(self.value(k, depth + 1), self.value(v, depth + 1)) for k, v in body]
+                self.keys([k for k, _ in pairs])
+                return dict(pairs)
+            if tag == "F" and body in ("inf", "-inf", "nan"):
+                return float(body)
+            if tag == "O" and isinstance(body, str) and len(body) <= OPAQUE_CHARS:
+                return Opaque(body)
+        raise WireError("not a value of the sandbox wire format")
+
+    def keys(self, keys: list) -> list:
+        """The keys of one dict or set, refused when they are unhashable or more than `MAX_EQUAL_HASHES` share a
+        hash value. Counting hash values costs one ``hash()`` per key (linear: an int's hash is itself)."""
+        shared: dict[int, int] = {}
+        for key in keys:
+            try:
+                digest = hash(key)
+            except TypeError:
+                raise WireError("a dict key or set item that is not hashable") from None
+            shared[digest] = count = shared.get(digest, 0) + 1
+            if count > MAX_EQUAL_HASHES:
+                raise WireError(f"a dict or set with more than {MAX_EQUAL_HASHES} keys of one hash value")
+        return keys
 
 
 def plain(value: object, max_nodes: int = 10_000) -> object:
@@ -196,16 +254,20 @@ class FrameReader:
 def encode_call(interpreter, budgets, name: str, args: list, kwargs: dict) -> object:
     """The tagged arguments of one call; a budget error when they are too big to send, a plan error if cyclic."""
     try:
-        return encode([args, kwargs], budgets.sequence)
+        return encode([args, kwargs], budgets.sequence, budgets.result_bytes)
     except WireError as exc:
         if exc.too_big:
             raise interpreter.exhaust("SizeLimitExceeded", f"the arguments of {name}() are too big: {exc}") from None
         raise PlanError("ValueError", f"{name}(): an argument is {exc}", interpreter.line, ValueError) from None
 
 
-def decode_call(payload: object) -> tuple[list, dict]:
-    args, kwargs = decode(payload)
-    return list(args), dict(kwargs)
+def decode_call(payload: object, max_nodes: int = 1 << 30, check=None) -> tuple[list, dict]:
+    """The arguments of one call from the plan's process (`decode`'s bounds and ``check``)."""
+    call = decode(payload, max_nodes, check)
+    if not (isinstance(call, list) and len(call) == 2 and isinstance(call[0], list) and isinstance(call[1], dict)
+            and all(isinstance(k, str) for k in call[1])):
+        raise WireError("not the arguments of a call")
+    return call[0], call[1]
 
 
 def encode_reply(reply: tuple) -> dict:

@@ -16,6 +16,7 @@ past ``RETIRE_RSS_KB`` (so that one plan's leftovers cannot change the next).
 from __future__ import annotations
 
 import gc
+import math
 import os
 import resource
 import signal
@@ -100,9 +101,11 @@ def _worker(memory: int, plan_fd: int, out_fd: int) -> None:
         os.dup2(out_fd, 2)
         os.close(out_fd)
         os.close(devnull)
-        resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
-        resource.setrlimit(resource.RLIMIT_FSIZE, (0, 0))
-        resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
+        memory_in_force = lower_limit(resource.RLIMIT_AS, memory)
+        lower_limit(resource.RLIMIT_FSIZE, 0)
+        lower_limit(resource.RLIMIT_CORE, 0)
+        cpu_soft, cpu_hard = (_finite(v) for v in resource.getrlimit(resource.RLIMIT_CPU))
+        cpu_ceiling = min(cpu_soft, cpu_hard - 1)  # at the hard limit the kernel sends SIGKILL, not SIGXCPU
         baseline = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
         while True:
             try:
@@ -110,12 +113,12 @@ def _worker(memory: int, plan_fd: int, out_fd: int) -> None:
             except wire.WireError:
                 code = 0  # the host closed the socket: done
                 break
-            used = resource.getrusage(resource.RUSAGE_SELF)
-            cpu = max(1, int(job["budgets"]["cpu_seconds"]))
-            resource.setrlimit(resource.RLIMIT_CPU, (int(used.ru_utime + used.ru_stime) + 1 + cpu,
-                                                     resource.RLIM_INFINITY))
-            grown = _run(job, plan_fd, baseline)
-            if grown:
+            cpu, cpu_in_force, last = plan_cpu_limit(int(job["budgets"]["cpu_seconds"]), cpu_ceiling)
+            inherited = {"memory_bytes": memory_in_force} if memory_in_force < memory else {}
+            if cpu_in_force < cpu:
+                inherited["cpu_seconds"] = cpu_in_force
+            grown = _run(job, plan_fd, baseline, inherited, last)
+            if grown or last:
                 code = 0
                 break
     except MemoryError:
@@ -129,6 +132,39 @@ def _worker(memory: int, plan_fd: int, out_fd: int) -> None:
         except BaseException:  # noqa: BLE001
             pass
         os._exit(code)
+
+
+def _finite(value: int) -> int | float:
+    return math.inf if value == resource.RLIM_INFINITY else value
+
+
+def lower_limit(kind: int, wanted: int) -> int:
+    """Set a limit to ``wanted`` or to the inherited one if that is lower, soft and hard alike; the limit in force.
+
+    Only ever lowers: a process may not raise its hard limit, so under an inherited finite limit (``ulimit -v``
+    in a CI runner) asking for more would fail and end every plan."""
+    soft, hard = resource.getrlimit(kind)
+    hard_now = min(_finite(hard), wanted)
+    soft_now = min(_finite(soft), hard_now)
+    resource.setrlimit(kind, (int(soft_now), int(hard_now)))
+    return int(soft_now)
+
+
+def plan_cpu_limit(budget: int, ceiling: int | float) -> tuple[int, int, bool]:
+    """Move the soft RLIMIT_CPU to the CPU used so far plus the plan's budget: (budget, seconds in force, last).
+
+    The hard limit is never touched, and the soft one never goes above ``ceiling`` (the inherited soft limit,
+    and a second below an inherited hard one). ``last`` says that a next plan might get less than its budget in
+    this process: it then retires after this plan, and the next plan gets a fresh one, whose CPU count starts at 0.
+    """
+    budget = max(1, budget)
+    used = resource.getrusage(resource.RUSAGE_SELF)
+    start = int(used.ru_utime + used.ru_stime) + 1
+    limit = max(0, min(start + budget, ceiling))
+    hard = resource.getrlimit(resource.RLIMIT_CPU)[1]
+    resource.setrlimit(resource.RLIMIT_CPU, (int(limit), hard))
+    in_force = budget if limit == start + budget else int(max(0, limit - start))
+    return budget, in_force, limit + 1 + budget > ceiling
 
 
 class _ChildChannel:
@@ -154,8 +190,12 @@ class _ChildChannel:
         return decode_reply(wire.read_frame(self.fd, 1 << 30))
 
 
-def _run(job: dict, plan_fd: int, baseline_kb: int) -> bool:
-    """One plan; its done frame says whether this worker retires after it (True: it does)."""
+def _run(job: dict, plan_fd: int, baseline_kb: int, inherited: dict, last: bool) -> bool:
+    """One plan; its done frame says whether this worker retires after it (True: it does, also when ``last``)
+    and, before the plan runs, which limits are in force where an inherited one is lower than the plan's
+    budget (``inherited``; no frame when there is none), so that the host knows them even if the plan dies."""
+    if inherited:
+        wire.write_frame(plan_fd, wire.frame({"t": "limits", "limits": inherited}))
     channels: list[_ChildChannel] = []
 
     def factory() -> _ChildChannel:
@@ -169,10 +209,10 @@ def _run(job: dict, plan_fd: int, baseline_kb: int) -> bool:
     grown = (outcome["error"] or {}).get("type") == "MemoryBudgetExceeded" or \
         resource.getrusage(resource.RUSAGE_SELF).ru_maxrss > baseline_kb + RETIRE_RSS_KB
     message = {"t": "done", "status": outcome["status"], "error": outcome["error"], **news,
-               "steps": outcome["steps"], "retire": grown}
+               "steps": outcome["steps"], "retire": grown or last}
     data = wire.frame(message)
     if len(data) > int(job["budgets"]["result_bytes"]):
-        data = wire.frame({"t": "done", "status": "budget_exceeded", "steps": outcome["steps"], "retire": grown,
+        data = wire.frame({"t": "done", "status": "budget_exceeded", "steps": outcome["steps"], "retire": grown or last,
                            "error": {"type": "ResultSizeExceeded", "message": f"the plan's result exceeds "
                                      f"{job['budgets']['result_bytes']} bytes", "line": None}})
     wire.write_frame(plan_fd, data)
