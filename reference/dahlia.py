@@ -29,7 +29,10 @@ from reference.dahlia_report import Report, ReportError, parse_report, render_fe
 from reference.llm import LLM, LLMError, LLMRequest, Message, chat
 from reference.rng import seeded_rng
 from reference.sandbox import Budgets, parse_quietly, run_plan, undefined_names
+from reference.sandbox.errors import MESSAGE_BYTES
+from reference.sandbox.host import CallBudgetExceeded
 from reference.sandbox.llm_meter import PlanLLMMeter
+from reference.sandbox.sizes import cut
 
 
 class DahliaWorld(Protocol):
@@ -99,6 +102,10 @@ class Config:
 
 class LMPError(ValueError):
     """An LMP could not answer (broken LLM output, backend failure): a plan error the reporter sees."""
+
+
+class HelperBudgetExceeded(Exception):
+    """A plan calls more undefined functions than `Budgets.helpers`: none is generated, the plan does not run."""
 
 
 @dataclass
@@ -239,13 +246,21 @@ class LMPs:
         except ReportError as exc:
             raise LMPError(f"parse_completion: {exc}") from None
 
-    def parse_function(self, code: str, known: set[str], doc: str, depth_limit: int) -> tuple[list[str], list[str]]:
+    def parse_function(self, code: str, known: set[str], doc: str, depth_limit: int,
+                       max_helpers: int = Budgets.helpers) -> tuple[list[str], list[str]]:
         """Table II parse_function(dsc): generate the helpers a plan calls but does not define (as CaP does),
-        recursively for helpers those call, up to ``depth_limit`` levels. Returns (helper sources, problems)."""
+        recursively for helpers those call, up to ``depth_limit`` levels. Returns (helper sources, problems).
+
+        At most ``max_helpers`` helpers are asked for (one request each); a plan that calls more undefined
+        functions than that raises `HelperBudgetExceeded` before the first request."""
         helpers: list[str] = []
         problems: list[str] = []
         pending = [(name, code, 1) for name in _undefined(code, known)]
+        if len(pending) > max_helpers:
+            raise HelperBudgetExceeded(f"the plan calls {len(pending)} functions it does not define; at most "
+                                       f"{max_helpers} helpers are generated for a plan")
         defined = set(known)
+        asked = 0
         while pending:
             name, where, depth = pending.pop(0)
             if name in defined:
@@ -254,6 +269,10 @@ class LMPs:
             if depth > depth_limit:
                 problems.append(f"helper {name!r} not generated: parse_function depth limit {depth_limit}")
                 continue
+            if asked >= max_helpers:
+                problems.append(f"helper {name!r} not generated: at most {max_helpers} helpers for a plan")
+                continue
+            asked += 1
             usage = "\n".join(line for line in where.splitlines() if name + "(" in line)[:2000]
             try:
                 source = extract_code(self._ask("parse_function", prompts.parse_function_prompt(name, usage, doc)))
@@ -403,23 +422,33 @@ def _execute(code: str, callables: dict, interface: PlanInterface, lmps: LMPs, d
                                                            "line": None}, [], "", None, [])
     # Python's builtin names are never helpers to generate: the sandbox allows some and rejects the rest.
     known = set(callables) | set(dir(builtins)) | {"math"}
-    helpers, problems = lmps.parse_function(code, known, doc, config.function_depth)
-    program = "\n\n".join(helpers + [code])
-    tracked, outcomes = track_outcomes(callables, interface.action_names)
+    budgets = config.budgets
+    helpers: list[str] = []
+    lmps.llm.arm(budgets.llm_calls, budgets.llm_prompt_chars)  # helper requests are the plan's: one LLM budget
     try:
-        outcome = run_plan(program, tracked, set(interface.action_names), config.budgets,
+        try:
+            helpers, problems = lmps.parse_function(code, known, doc, config.function_depth, budgets.helpers)
+        except (HelperBudgetExceeded, CallBudgetExceeded) as exc:
+            kind = exc.kind if isinstance(exc, CallBudgetExceeded) else type(exc).__name__
+            error = {"type": kind, "message": cut(str(exc), MESSAGE_BYTES), "line": None}
+            return EpisodeRecord(number, code, [], "budget_exceeded", error, [], "", None, [])
+        program = "\n\n".join(helpers + [code])
+        tracked, outcomes = track_outcomes(callables, interface.action_names)
+        outcome = run_plan(program, tracked, set(interface.action_names), budgets,
                            tuple(interface.error_types) + (LMPError,), llm_meter=lmps.llm)
     except Exception as exc:  # a world callable broke outside its documented errors: still a failed episode
-        return EpisodeRecord(number, code, helpers, "error", {"type": type(exc).__name__, "message": str(exc),
-                                                              "line": None}, [], "", None, [])
+        return EpisodeRecord(number, code, helpers, "error", {"type": type(exc).__name__, "message": cut(str(exc),
+                                                              MESSAGE_BYTES), "line": None}, [], "", None, [])
+    finally:
+        lmps.llm.disarm()
     error = outcome.error
     if error is not None and helpers and error.get("line"):
         offset = program.count("\n") - code.count("\n")  # the helpers come first
         if error["line"] > offset:
             error = {**error, "line": error["line"] - offset}  # plan lines, as the planner wrote them
         else:
-            error = {**error, "line": None, "message": "in a generated helper: " + error["message"]}
+            error = {**error, "line": None, "message": cut("in a generated helper: " + error["message"], MESSAGE_BYTES)}
     if problems and error is not None:
-        error = {**error, "message": error["message"] + "; " + "; ".join(problems)}
+        error = {**error, "message": cut(error["message"] + "; " + "; ".join(problems), MESSAGE_BYTES)}
     return EpisodeRecord(number, code, helpers, outcome.status, error, mark_failed_actions(outcome.actions, outcomes),
                          outcome.printed, None, [])

@@ -16,6 +16,7 @@ from reference.sandbox.checker import plan_builtins
 from reference.sandbox.host import LOGGED_ARGUMENT_BYTES
 from reference.sandbox.sizes import json_bytes, text_bytes
 from reference.sandbox.values import MathNamespace
+from test_openai_compat import FakeServer
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -285,3 +286,82 @@ def test_large_arguments_are_a_size_error_before_their_bytes_exist(tmp_path):
     data = result_of(sandbox_run(tmp_path, code, timeout=60))
     assert data["status"] == "budget_exceeded" and data["error"]["type"] == "SizeLimitExceeded", data["reason"]
     assert "too big" in data["error"]["message"]
+
+
+# --------------------------------------------------------------------------- 3. helper requests are counted
+
+
+class PlanningServer(FakeServer):
+    """An OpenAI-compatible server on 127.0.0.1: a parse_function request for ``name`` is answered with a helper
+    that calls two more undefined helpers, every other request with ``plan``; requests are counted by kind."""
+
+    def __init__(self, plan: str):
+        self.plan, self.counts = plan, {"parse_function": 0, "other": 0}
+        super().__init__()
+
+    def echo(self):
+        last = self.requests[-1]
+        text = "\n".join(str(m.get("content")) for m in last["messages"])
+        if "Function To Write" in text:
+            self.counts["parse_function"] += 1
+            name = text.split("Function To Write")[1].split(":")[0].split()[-1]
+            answer = f"def {name}():\n    return {name}_a() + {name}_b()\n"
+        else:  # the planner (and the reporter, which cannot read this answer: a failed judgement)
+            self.counts["other"] += 1
+            answer = f"```python\n{self.plan}\n```"
+        return {"choices": [{"message": {"content": answer}}] * last.get("n", 1)}
+
+
+def dahlia_episode(plan: str):
+    server = PlanningServer(plan)
+    try:
+        proc = subprocess.run([sys.executable, "-m", "reference", "dahlia", "--task", "A", "--seed", "0", "--variant",
+                               "cap", "--json", "--llm", f"openai:{server.url}", "--model", "m", "--llm-text-only"],
+                              capture_output=True, cwd=ROOT, timeout=300)
+    finally:
+        server.close()
+    assert proc.returncode == 0 and proc.stderr == b"", proc.stderr[-2000:]
+    return json.loads(proc.stdout), server.counts, len(proc.stdout)
+
+
+def test_a_plan_naming_thousands_of_undefined_helpers_makes_no_helper_request():
+    plan = "\n".join(f"helper_{i}()" for i in range(3000))
+    data, counts, size = dahlia_episode(plan)
+    episode = data["episodes"][0]
+    assert counts["parse_function"] == 0
+    assert episode["status"] == "budget_exceeded" and episode["error"]["type"] == "HelperBudgetExceeded"
+    assert "3000 functions" in episode["error"]["message"] and json_bytes(episode["error"]["message"]) <= 502
+    assert size < 2 * len(plan) + 50_000  # the plan itself is in the output (twice: code and prompt-free record)
+
+
+def test_recursive_helpers_stop_at_the_helper_budget_and_their_requests_count_as_the_plans():
+    plan = "\n".join(f"top_{i}()" for i in range(5))  # each helper calls two more: 5 + 10 + 20 wanted
+    data, counts, size = dahlia_episode(plan)
+    episode = data["episodes"][0]
+    assert counts["parse_function"] == Budgets().helpers
+    assert len(episode["helpers"]) == Budgets().helpers
+    assert json_bytes(episode["error"]["message"]) <= 502 and "at most 10 helpers" in episode["error"]["message"]
+
+
+def test_helper_requests_share_the_plans_llm_budget():
+    from reference import dahlia
+    from reference.harness.tabletop import plan_interface, tabletop_env
+    from reference.llm import LLMResponse
+    from reference.sandbox.llm_meter import PlanLLMMeter
+
+    class Helpers:
+        requests = 0
+
+        def complete(self, request):
+            Helpers.requests += 1
+            return LLMResponse(("def h():\n    return 1\n",) * request.n)
+
+    env = tabletop_env("A", 0)
+    interface = plan_interface(env.api)
+    lmps = dahlia.LMPs(PlanLLMMeter(Helpers()), interface, seed=0)
+    config = dahlia.Config(budgets=Budgets(llm_calls=3))
+    code = "\n".join(f"h{i}()" for i in range(5))
+    record = dahlia._execute(code, dict(interface.callables), interface, lmps, "", config, 1)
+    assert Helpers.requests == 3
+    assert record.status == "budget_exceeded" and record.error["type"] == "LLMBudgetExceeded"
+    assert not lmps.llm.armed

@@ -21,5 +21,6 @@ class Budgets:
     memory_bytes: int = 1 << 30  # RLIMIT_AS of the plan's process (address space)
     result_bytes: int = 1_000_000  # any one message from the plan's process: its result, one call's arguments
     output_bytes: int = 4_096  # the plan process's own stdout/stderr kept (as data, never on the host's streams)
-    llm_calls: int = 50  # LLM requests the plan's LMP calls may make
+    llm_calls: int = 50  # LLM requests the plan may cause: its LMP calls and the generation of its helpers
     llm_prompt_chars: int = 500_000  # prompt characters of those requests
+    helpers: int = 10  # helpers generated for one plan (DAHLIA's parse_function), one LLM request each

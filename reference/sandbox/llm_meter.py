@@ -1,8 +1,10 @@
 """The per-plan LLM budget: how many LLM requests a plan's LMP calls may make, and how many prompt characters.
 
 The LLM stays in the parent process (`reference.sandbox.host`); LMPs call it
-through `PlanLLMMeter`, which `run_plan` arms for the length of one plan. Outside
-a plan (the planner, the reporter, parse_function) the meter only passes through.
+through `PlanLLMMeter`, which `run_plan` arms for the length of one plan, unless
+its caller armed it already: DAHLIA arms it before generating the plan's helpers
+(parse_function), so that those requests are the plan's too. Outside a plan (the
+planner, the reporter) the meter only passes through.
 """
 
 from __future__ import annotations
@@ -23,6 +25,10 @@ class PlanLLMMeter:
 
     def disarm(self) -> None:
         self.limits = None
+
+    @property
+    def armed(self) -> bool:
+        return self.limits is not None
 
     def complete(self, request):
         if self.limits is not None:

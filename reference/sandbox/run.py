@@ -52,7 +52,7 @@ def run_plan(code: str, callables: Mapping[str, Callable], action_names: set[str
     ``error_types`` are the exception types the callables raise on bad arguments
     (the API's typed errors): they become plan errors the plan may catch.
     ``llm_meter`` (a `PlanLLMMeter` the LMPs call through) is armed with
-    the plan's LLM budget while it runs. ``isolation`` is "process" (a child process
+    the plan's LLM budget while it runs (if the caller armed it already, its count goes on). ``isolation`` is "process" (a child process
     under OS limits, where the platform has fork and AF_UNIX; otherwise the
     fallback) or "in-process" (the interpreter layer only).
     Whatever the plan does, this returns a SandboxResult; it never raises for the plan's sake.
@@ -68,12 +68,13 @@ def run_plan(code: str, callables: Mapping[str, Callable], action_names: set[str
         return SandboxResult("rejected", {"type": "PlanRejected", "message": cut(str(exc), MESSAGE_BYTES),
                                           "line": exc.line}, isolation=isolation, host_cpu_seconds=host.cpu_spent)
     job = {"code": code, "budgets": asdict(budgets), "callables": sorted(callables), "actions": sorted(action_names)}
-    if llm_meter is not None:
+    arming = llm_meter is not None and not llm_meter.armed  # armed by the caller: its count goes on
+    if arming:
         llm_meter.arm(budgets.llm_calls, budgets.llm_prompt_chars)
     try:
         outcome, isolation = process.run(job, host, budgets, isolation)
     finally:
-        if llm_meter is not None:
+        if arming:
             llm_meter.disarm()
     return SandboxResult(outcome["status"], outcome["error"], host.actions, outcome["printed"], outcome["steps"],
                          outcome.get("output", ""), isolation, host.cpu_spent, outcome.get("limits", {}))
