@@ -42,13 +42,15 @@ class HostBudgetExceeded(Exception):
 
 class CallHost:
     """Executes the plan's calls of provided callables, logs actions, enforces actions, the deadline and the
-    host's CPU budget: ``cpu_spent`` is the thread CPU the host has spent on this plan (``spending`` adds to it)."""
+    host's CPU budget: ``cpu_spent`` is the thread CPU the host has spent on this plan (``spending`` adds to it),
+    the provided callables' own CPU included; ``callable_cpu`` is that part alone."""
 
     def __init__(self, callables: Mapping[str, Callable], action_names: set[str], error_types: tuple[type, ...],
                  max_actions: int, deadline: float, seconds: float, cpu_seconds: float = float("inf")) -> None:
         self.callables, self.action_names, self.error_types = dict(callables), set(action_names), error_types
         self.max_actions, self.deadline, self.seconds = max_actions, deadline, seconds
         self.cpu_seconds, self.cpu_spent, self.cpu_since = cpu_seconds, 0.0, None
+        self.callable_cpu = 0.0  # the part of cpu_spent inside the provided callables (the world's, the LLM's)
         self.actions: list[dict] = []
 
     @contextmanager
@@ -80,20 +82,21 @@ class CallHost:
     def call(self, name: str, args: list, kwargs: dict, line: int | None) -> tuple:
         """One call: ("ret", value) | ("err", type name, message, "TypeError" | "Exception") | ("budget", kind, message).
 
-        Its CPU (the callable's included) is the plan's host CPU."""
+        Its CPU is the plan's host CPU; the callable's own part of it is also counted in ``callable_cpu``."""
         with self.spending():
             return self._call(name, args, kwargs, line)
 
     def _call(self, name: str, args: list, kwargs: dict, line: int | None) -> tuple:
         function = self.callables.get(name)
         if function is None:
-            return ("err", "NameError", f"name {name!r} is not provided", "Exception")
+            return ("err", "NameError", _cut(f"name {name!r} is not provided"), "Exception")
         entry = None
         if name in self.action_names:
             if len(self.actions) >= self.max_actions:
                 return ("budget", "ActionBudgetExceeded", f"the plan called more than {self.max_actions} actions")
             entry = {"call": name, "args": _logged(list(args)), "kwargs": _logged(kwargs), "line": line, "ok": True}
             self.actions.append(entry)
+        started = time.thread_time()
         try:
             reply = ("ret", function(*args, **kwargs))
         except CallBudgetExceeded as exc:
@@ -106,6 +109,7 @@ class CallHost:
             reply = ("err", type(exc).__name__, f"{name}() failed: {type(exc).__name__}", "Exception")
         except Exception as exc:  # a callable's own failure: a clean plan error, never a crash of the run
             reply = ("err", type(exc).__name__, _cut(f"{name}() failed: {exc}"), "Exception")
+        self.callable_cpu += time.thread_time() - started
         if entry is not None and reply[0] != "ret":
             entry["ok"] = False
         if reply[0] != "budget":

@@ -26,7 +26,9 @@ class SandboxResult:
     steps: int = 0
     output: str = ""  # what the plan's process itself wrote to its stdout/stderr (capped; normally empty)
     isolation: str = "process"  # "process" (child under OS limits) or "in-process" (the fallback)
-    host_cpu_seconds: float = 0.0  # thread CPU the host spent on the plan (machine-dependent: not in as_dict)
+    host_cpu_seconds: float = 0.0  # host thread CPU spent on the plan outside the provided callables (the sandbox's)
+    callable_cpu_seconds: float = 0.0  # host thread CPU inside the provided callables (the world's, the LLM's)
+    # (both depend on the machine: not in as_dict)
     limits: dict = field(default_factory=dict)  # {"memory_bytes", "cpu_seconds"} in force where an inherited OS
     # limit was lower than the plan's budget; empty otherwise
 
@@ -77,4 +79,5 @@ def run_plan(code: str, callables: Mapping[str, Callable], action_names: set[str
         if arming:
             llm_meter.disarm()
     return SandboxResult(outcome["status"], outcome["error"], host.actions, outcome["printed"], outcome["steps"],
-                         outcome.get("output", ""), isolation, host.cpu_spent, outcome.get("limits", {}))
+                         outcome.get("output", ""), isolation, host.cpu_spent - host.callable_cpu, host.callable_cpu,
+                         outcome.get("limits", {}))
