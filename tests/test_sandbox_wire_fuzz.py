@@ -130,3 +130,11 @@ def test_colliding_keys_and_look_alike_stand_ins_are_refused_or_cheap():
         cpu, _, watch = _feed(data)
         assert cpu < 1.0, (shape, cpu)
     assert "hash value" in _feed(_frame(SHAPES["colliding ints in a set"](40_000)))[2].verdict["error"]["message"]
+
+
+def test_printed_text_riding_on_many_messages_is_kept_only_up_to_the_printed_budget():
+    """A compromised child may attach printed text to every call; the host keeps no more than the budget."""
+    message = {**_call([[1], {"D": []}]), "printed": "p" * 50_000}
+    _, peak, watch = _feed(_frame(message) * 40)
+    assert watch.printed_chars == BUDGETS.printed and sum(map(len, watch.printed)) == BUDGETS.printed
+    assert peak < 8 << 20

@@ -245,6 +245,7 @@ class _Watch:
         self.reader = wire.FrameReader(budgets.result_bytes)
         self.output = bytearray()
         self.printed: list[str] = []
+        self.printed_chars = 0  # kept only up to the printed budget: a character is at least one byte
         self.steps = 0
         self.limits: dict = {}  # limits in force that an inherited one lowered below the plan's budgets
         self.final: dict | None = None
@@ -318,8 +319,9 @@ class _Watch:
     def _handle(self, message: dict) -> None:
         kind = message.get("t")
         printed = message.get("printed")
-        if isinstance(printed, str):
-            self.printed.append(printed)
+        if isinstance(printed, str) and self.printed_chars < self.budgets.printed:
+            self.printed.append(printed[:self.budgets.printed - self.printed_chars])
+            self.printed_chars += len(self.printed[-1])
         if isinstance(message.get("steps"), int):
             self.steps = message["steps"]
         if kind == "done":
