@@ -81,8 +81,11 @@ def test_decoding_stops_at_its_node_budget_and_its_check():
             raise TimeoutError("stop")
 
     with pytest.raises(TimeoutError):
-        decode([[0] * 100] * 100, check=check)
-    assert len(calls) == 3 and 3 * CHECK_EVERY <= 10_101
+        decode([[0] * 100] * 100, check=check)  # 10,101 nodes
+    assert len(calls) == 3
+    calls.clear()
+    decode([[0] * 100] * 100, check=lambda: calls.append(1))
+    assert len(calls) == 10_101 // CHECK_EVERY
 
 
 def test_the_host_cpu_budget_ends_a_plan_whose_calls_cost_the_host(tmp_path):
@@ -117,6 +120,9 @@ def test_a_plan_runs_under_any_finite_inherited_limit_and_says_which_was_in_forc
     data = result_of(sandbox_run(tmp_path, "x = 1\nprint(get_obj_names()[0])\n", limits=limits))
     assert data["status"] == "ok", data["reason"]
     assert data["limits"] == in_force
+    text = sandbox_run(tmp_path, "x = 1\n", limits=limits, json_output=False)
+    assert text.returncode == 0 and text.stderr == b"" and text.stdout.startswith(b"status: ok")
+    assert (b"inherited limits in force: " in text.stdout) == bool(in_force)
 
 
 def test_a_busy_plan_under_a_low_inherited_cpu_limit_ends_as_a_cpu_budget_error(tmp_path):
@@ -150,7 +156,8 @@ def test_the_action_log_of_emoji_arguments_is_capped_in_bytes(tmp_path):
     proc = sandbox_run(tmp_path, code)
     data = result_of(proc)
     assert data["status"] == "budget_exceeded" and data["error"]["type"] == "SizeLimitExceeded", data["reason"]
-    assert len(data["actions"]) == 200 and data["printed"] == "\U0001F600" * 990 + "\n"  # the second print: 23,762 bytes
+    assert len(data["actions"]) == 200
+    assert data["printed"] == "\U0001F600" * 990 + "\n"  # the second print would make it 23,762 bytes
     for action in data["actions"]:
         assert json_bytes(action["args"]) <= LOGGED_ARGUMENT_BYTES + 200 and "not logged" in action["args"]
     assert text_bytes(data["printed"]) <= Budgets().printed
@@ -212,7 +219,8 @@ def test_every_value_a_plan_can_reach_prints_without_an_address(tmp_path):
     assert set(SAMPLES) == set(plan_builtins())
     lines = ["seen = []"]
     for value in _reachable_values():
-        lines += [f"try:\n    v = {value}\nexcept Exception as e:\n    v = e", "seen.append(v)", "print(v, [v], f'{v}', str({'k': v}))",
+        lines += [f"try:\n    v = {value}\nexcept Exception as e:\n    v = e", "seen.append(v)",
+                  "print(v, [v], f'{v}', str({'k': v}))",
                   "try:\n    put_first_on_second(v, [v])\nexcept Exception as e:\n    print(e)",
                   "try:\n    v + 1\nexcept Exception as e:\n    print(e)",
                   "try:\n    len(v)\nexcept Exception as e:\n    print(e)"]

@@ -138,3 +138,19 @@ def test_printed_text_riding_on_many_messages_is_kept_only_up_to_the_printed_bud
     _, peak, watch = _feed(_frame(message) * 40)
     assert watch.printed_chars == BUDGETS.printed and sum(map(len, watch.printed)) == BUDGETS.printed
     assert peak < 8 << 20
+
+
+def test_a_deadline_passed_while_decoding_stops_the_host_within_one_batch_of_nodes():
+    import pytest
+
+    from reference.sandbox.host import HostBudgetExceeded
+    plug = _Plug()
+    host = _host()
+    host.deadline = time.monotonic() - 1
+    watch = _Watch(None, type("Worker", (), {"plan": plug.ours, "out_r": plug.out_r})(), host, BUDGETS)
+    try:
+        with pytest.raises(HostBudgetExceeded) as caught:
+            watch._messages(_frame(_call([[list(range(50_000))], {"D": []}])))
+    finally:
+        plug.close()
+    assert caught.value.kind == "TimeBudgetExceeded" and not host.actions  # the call never ran

@@ -76,10 +76,13 @@ def _sandbox_run(args) -> int:
             text = json.dumps({"status": "error", "error": {"type": "NonFiniteOutput", "message": "the result holds "
                                                             "NaN or infinity", "line": None},
                                "reason": "error: NonFiniteOutput", "actions": [], "printed": "", "output": "",
-                               "objects": {}}, sort_keys=True)
+                               "limits": outcome.limits, "objects": {}}, sort_keys=True)
         print(text)
     else:
         lines = [f"status: {outcome.reason}"]
+        if outcome.limits:  # an inherited OS limit was lower than the plan's budget
+            in_force = ", ".join(f"{name}={value}" for name, value in sorted(outcome.limits.items()))
+            lines.append(f"inherited limits in force: {in_force}")
         lines += [f"  line {a['line']}: {a['call']}{tuple(a['args'])}" + ("" if a["ok"] else "  FAILED")
                   for a in outcome.actions]
         if outcome.printed:

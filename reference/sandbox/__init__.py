@@ -32,11 +32,13 @@ The package, one idea per module:
                     `execute`, which runs one checked plan and returns its outcome as plain data
     errors.py       what ends or unwinds a plan: `PlanError` (the plan's), `BudgetExceeded` (a limit's)
     values.py       plan values whose behaviour is independent of hash seeds and addresses
+    sizes.py        sizes in bytes (of the ASCII-escaped JSON form) and cutting text to them
     run.py          `run_plan`, the host's entry, and `SandboxResult`
     process.py      the process layer on the host's side: the fork server, the deadline, the outcome
     zygote.py       the fork server and the plan processes it forks
-    wire.py         the frames and messages that cross between the plan process and the host
-    host.py         `CallHost`: the provided callables, answered in the host process
+    wire.py         the frames and messages that cross between the plan process and the host (decoding
+                    linear in a message's bytes)
+    host.py         `CallHost`: the provided callables, answered in the host process; the host's CPU budget
     llm_meter.py    `PlanLLMMeter`: the per-plan LLM budget of the LMPs
 """
 

@@ -80,9 +80,9 @@ class CallHost:
                                      "CPU on the plan")
 
     def call(self, name: str, args: list, kwargs: dict, line: int | None) -> tuple:
-        """One call: ("ret", value) | ("err", type name, message, "TypeError" | "Exception") | ("budget", kind, message).
-
-        Its CPU is the plan's host CPU; the callable's own part of it is also counted in ``callable_cpu``."""
+        """One call: ("ret", value) | ("err", type name, message, "TypeError" | "Exception")
+        | ("budget", kind, message). Its CPU is the plan's host CPU; the callable's own part of it is also
+        counted in ``callable_cpu``."""
         with self.spending():
             return self._call(name, args, kwargs, line)
 

@@ -54,9 +54,10 @@ def run_plan(code: str, callables: Mapping[str, Callable], action_names: set[str
     ``error_types`` are the exception types the callables raise on bad arguments
     (the API's typed errors): they become plan errors the plan may catch.
     ``llm_meter`` (a `PlanLLMMeter` the LMPs call through) is armed with
-    the plan's LLM budget while it runs (if the caller armed it already, its count goes on). ``isolation`` is "process" (a child process
-    under OS limits, where the platform has fork and AF_UNIX; otherwise the
-    fallback) or "in-process" (the interpreter layer only).
+    the plan's LLM budget while it runs (if the caller armed it already, its
+    count goes on). ``isolation`` is "process" (a child process under OS limits,
+    where the platform has fork and AF_UNIX; otherwise the fallback) or
+    "in-process" (the interpreter layer only).
     Whatever the plan does, this returns a SandboxResult; it never raises for the plan's sake.
     """
     builtins = plan_builtins()
