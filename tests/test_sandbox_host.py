@@ -69,6 +69,15 @@ def test_keys_whose_hashes_collide_are_refused_by_the_host_decoder():
     assert decode({"D": [[-1, "a"], [-2, "b"]]}) == {-1: "a", -2: "b"}  # CPython hashes both to -2: allowed
 
 
+def test_a_plan_passing_colliding_keys_gets_an_error_it_can_catch(tmp_path):
+    code = ("keys = set()\nfor k in range(1, 20):\n    keys.add(k * (2**61 - 1))\n"
+            "try:\n    get_obj_pos(keys)\nexcept ValueError as e:\n    print(e)\n"
+            "get_obj_pos({k: 1 for k in keys})\n")
+    data = result_of(sandbox_run(tmp_path, code))
+    assert data["status"] == "error" and data["error"]["type"] == "ValueError" and data["error"]["line"] == 8
+    assert "keys of one hash value" in data["printed"] and "keys of one hash value" in data["error"]["message"]
+
+
 def test_decoding_stops_at_its_node_budget_and_its_check():
     from reference.sandbox.wire import CHECK_EVERY, WireError, decode
     with pytest.raises(WireError, match="more than 10 parts"):

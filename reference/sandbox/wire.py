@@ -89,9 +89,14 @@ def _encode(value, budget: list, depth: int, active: set[int]):
     active.add(id(value))
     try:
         if isinstance(value, dict):
-            return {"D": [[_encode(k, budget, depth + 1, active), _encode(v, budget, depth + 1, active)]
-                          for k, v in value.items()]}
-        items = [_encode(v, budget, depth + 1, active) for v in value]
+            pairs = [[_encode(k, budget, depth + 1, active), _encode(v, budget, depth + 1, active)]
+                     for k, v in value.items()]
+        else:
+            items = [_encode(v, budget, depth + 1, active) for v in value]
+        if isinstance(value, (dict, PlanSet)):  # after the parts are counted: a huge key is refused by its size
+            few_equal_hashes(list(value))  # here, as the plan's error, before the host's decoder would refuse it
+        if isinstance(value, dict):
+            return {"D": pairs}
         return items if isinstance(value, list) else {"T" if isinstance(value, tuple) else "S": items}
     finally:
         active.discard(id(value))
@@ -136,10 +141,10 @@ class _Decoder:
             if tag == "T" and isinstance(body, list):
                 return tuple(self.value(v, depth + 1) for v in body)
             if tag == "S" and isinstance(body, list):
-                return PlanSet(self.keys([self.value(v, depth + 1) for v in body]))
+                return PlanSet(few_equal_hashes([self.value(v, depth + 1) for v in body]))
             if tag == "D" and isinstance(body, list) and all(isinstance(p, list) and len(p) == 2 for p in body):
                 pairs = [(self.value(k, depth + 1), self.value(v, depth + 1)) for k, v in body]
-                self.keys([k for k, _ in pairs])
+                few_equal_hashes([k for k, _ in pairs])
                 return dict(pairs)
             if tag == "F" and body in ("inf", "-inf", "nan"):
                 return float(body)
@@ -147,19 +152,20 @@ class _Decoder:
                 return Opaque(body)
         raise WireError("not a value of the sandbox wire format")
 
-    def keys(self, keys: list) -> list:
-        """The keys of one dict or set, refused when they are unhashable or more than `MAX_EQUAL_HASHES` share a
-        hash value. Counting hash values costs one ``hash()`` per key (linear: an int's hash is itself)."""
-        shared: dict[int, int] = {}
-        for key in keys:
-            try:
-                digest = hash(key)
-            except TypeError:
-                raise WireError("a dict key or set item that is not hashable") from None
-            shared[digest] = count = shared.get(digest, 0) + 1
-            if count > MAX_EQUAL_HASHES:
-                raise WireError(f"a dict or set with more than {MAX_EQUAL_HASHES} keys of one hash value")
-        return keys
+
+def few_equal_hashes(keys: list) -> list:
+    """The keys of one dict or set, refused (WireError) when one is unhashable or more than `MAX_EQUAL_HASHES`
+    share a hash value. Counting hash values costs one ``hash()`` per key (linear: an int's hash is itself)."""
+    shared: dict[int, int] = {}
+    for key in keys:
+        try:
+            digest = hash(key)
+        except TypeError:
+            raise WireError("a dict key or set item that is not hashable") from None
+        shared[digest] = count = shared.get(digest, 0) + 1
+        if count > MAX_EQUAL_HASHES:
+            raise WireError(f"a dict or set with more than {MAX_EQUAL_HASHES} keys of one hash value")
+    return keys
 
 
 def plain(value: object, max_nodes: int = 10_000) -> object:
