@@ -106,6 +106,26 @@ def test_the_host_cpu_budget_ends_a_plan_whose_calls_cost_the_host(tmp_path):
     assert data["status"] == "budget_exceeded" and data["error"]["type"] == "HostCpuBudgetExceeded", data["reason"]
 
 
+@pytest.mark.parametrize("isolation", ["process", "in-process"])
+def test_the_host_cpu_budget_counts_the_callables_and_holds_in_both_isolations(isolation):
+    import time
+
+    from reference.sandbox import run_plan
+
+    def busy():  # a provided callable that costs the host 20 ms of CPU a call
+        end = time.thread_time() + 0.02
+        while time.thread_time() < end:
+            pass
+        return 1
+
+    code = "n = 0\nwhile True:\n    try:\n        n += busy()\n    except Exception:\n        pass\n"
+    result = run_plan(code, {"busy": busy}, set(), Budgets(host_cpu_seconds=0.3, steps=10**9, seconds=30),
+                      isolation=isolation)
+    assert result.status == "budget_exceeded" and result.error["type"] == "HostCpuBudgetExceeded", result.reason
+    assert 0.3 <= result.host_cpu_seconds + result.callable_cpu_seconds < 1.0
+    assert result.callable_cpu_seconds > result.host_cpu_seconds  # almost all of it was the callable's
+
+
 def test_the_default_host_cpu_budget_is_two_seconds():
     assert Budgets().host_cpu_seconds == 2.0
 
