@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import sys
 
 from reference.commands import CommandError
 from reference.harness import files
@@ -81,12 +82,23 @@ def _sandbox_run(args) -> int:
             text = json.dumps({"status": "error", "error": {"type": "NonFiniteOutput", "message": "the result holds "
                                                             "NaN or infinity", "line": None},
                                "reason": "error: NonFiniteOutput", "actions": [], "printed": "", "output": "",
-                               "objects": {}}, sort_keys=True)
+                               "limits": outcome.limits, "objects": {}}, sort_keys=True)
         print(text)
     else:
-        print(f"status: {outcome.reason}")
-        for a in outcome.actions:
-            print(f"  line {a['line']}: {a['call']}{tuple(a['args'])}" + ("" if a["ok"] else "  FAILED"))
+        lines = [f"status: {outcome.reason}"]
+        if outcome.limits:  # an inherited OS limit was lower than the plan's budget
+            in_force = ", ".join(f"{name}={value}" for name, value in sorted(outcome.limits.items()))
+            lines.append(f"inherited limits in force: {in_force}")
+        lines += [f"  line {a['line']}: {a['call']}{tuple(a['args'])}" + ("" if a["ok"] else "  FAILED")
+                  for a in outcome.actions]
         if outcome.printed:
-            print("printed:\n" + outcome.printed.rstrip())
+            lines.append("printed:\n" + outcome.printed.rstrip())
+        print(_printable("\n".join(lines)))
     return 0
+
+
+def _printable(text: str) -> str:
+    """The text as the terminal's encoding can carry it: what it cannot (a lone surrogate the plan printed, an
+    emoji on an ASCII terminal) as a backslash escape, so that any plan's output prints and the command exits 0."""
+    encoding = sys.stdout.encoding or "utf-8"
+    return text.encode(encoding, "backslashreplace").decode(encoding)
