@@ -141,10 +141,18 @@ class SearchResult:
     tries: list[dict] = field(default_factory=list)  # trace: one entry per tried action
     rejected_lines: int = 0  # LLM output lines that did not parse
     reason: str = ""  # why the search stopped
+    events: list[dict] = field(default_factory=list)  # trace: expansions and tries in the order they happened
 
 
 class SearchTrace:
-    """What the search did, recorded beside it: expansions, tries, unparseable LLM lines."""
+    """What the search did, recorded beside it: expansions, tries, unparseable LLM lines.
+
+    ``events`` interleaves the two in the order they happened, so that the open list can be
+    rebuilt at any moment (the episode viewer draws it): ``{"expand": i, "observation": text}``
+    pushed the candidates of ``expansions[i]``, numbered on from the previous pushes (the
+    insertion counter of the open list), seen from ``text``; ``{"try": j, "popped": n}`` popped
+    candidate ``n`` and tried it as ``tries[j]``.
+    """
 
     def __init__(self, start_state: Any) -> None:
         self.result = SearchResult(False, [], start_state)
@@ -152,13 +160,15 @@ class SearchTrace:
     def rejected(self, lines: int) -> None:
         self.result.rejected_lines += lines
 
-    def expanded(self, node: SearchNode, children: list[SearchNode]) -> None:
+    def expanded(self, node: SearchNode, children: list[SearchNode], observation: str) -> None:
+        self.result.events.append({"expand": len(self.result.expansions), "observation": observation})
         self.result.expansions.append({"history": node.path(), "candidates": [
             {"action": child.action,
              "future_lengths": None if child.future_lengths is None else list(child.future_lengths),
              **child.score.as_dict()} for child in children]})
 
-    def tried(self, node: SearchNode, f_value: float, ok: bool, reason: str | None) -> None:
+    def tried(self, node: SearchNode, f_value: float, popped: int, ok: bool, reason: str | None) -> None:
+        self.result.events.append({"try": len(self.result.tries), "popped": popped})
         self.result.tried += 1
         self.result.valid += int(ok)
         self.result.tries.append({"history": node.parent.path(), "action": node.action, "f": f_value,
@@ -210,16 +220,16 @@ def astar_search(world: SubtaskWorld, llm: LLM, index: ExpertIndex, goal: str, s
 
     def push_children(node: SearchNode) -> None:
         children = expand(node, task, trace)
-        trace.expanded(node, children)
+        trace.expanded(node, children, world.observation_text(node.state))
         for child in children:
             heapq.heappush(open_list, (child.score.f, next(insertion), child))
 
     push_children(SearchNode(None, None, 0, state=state))
     expansions = 1
     while open_list:
-        f_value, _, node = heapq.heappop(open_list)
+        f_value, number, node = heapq.heappop(open_list)
         ok, new_state, reason = world.attempt(node.parent.state, node.action)  # on the parent's snapshot
-        trace.tried(node, f_value, ok, reason)
+        trace.tried(node, f_value, number, ok, reason)
         if not ok:
             continue  # invalid: counted against Exec and pruned
         node.state = new_state

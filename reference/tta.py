@@ -94,6 +94,7 @@ class SubtaskRun:
     reason: str
     expansions: list[dict] = field(default_factory=list)
     tries: list[dict] = field(default_factory=list)
+    events: list[dict] = field(default_factory=list)  # expansions and tries interleaved (`astar.SearchTrace`)
 
     def summary(self) -> dict:
         return {"id": self.node_id, "subtask": self.subtask, "ok": self.ok, "actions": self.actions,
@@ -177,7 +178,7 @@ def run_tta(goal: str, world: HouseholdWorld, state: Any, llm: LLM, index: Exper
         if result.success:
             current[0] = result.state  # D3: the world keeps what was done
         runs.append(SubtaskRun(ids[id(node)], node.subtask, result.success, result.actions, result.tried,
-                               result.valid, result.reason, result.expansions, result.tries))
+                               result.valid, result.reason, result.expansions, result.tries, result.events))
         return result.success
 
     if root.is_leaf:

@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 
 from reference import fig2
+from reference.commands import CommandError
 from reference.harness import files
 from reference.task_tree import (
     Status,
@@ -41,28 +42,36 @@ def register(sub) -> None:
     parser.add_argument("--json", action="store_true", help="print the trace as one JSON object instead of text")
     parser.add_argument("--dot", type=Path, metavar="FILE",
                         help="also write the executed tree as Graphviz DOT (default: none)")
-    from reference.commands.tta import add_svg_argument
+    from reference.commands.tta import add_html_argument, add_svg_argument
     add_svg_argument(parser)
+    add_html_argument(parser)
     parser.set_defaults(handler=_demo)
 
 
 def _demo(args) -> int:
+    if args.fig2 and args.html:
+        raise CommandError("--html shows a TTA* episode with its A* searches; --fig2 has none (use --svg)")
     return _fig2(args) if args.fig2 else _episode(args)
 
 
 def _episode(args) -> int:
     from llm_stub.household import ScriptedHouseholdLLM
-    from reference.commands.tta import account, check_outputs, describe, run_episode, write_tree_svg
+    from reference.commands.tta import (account, check_outputs, describe, episode_trace, run_episode, write_tree_svg,
+                                        write_viewer)
     from reference.harness.llms import build_llm
+    from reference.harness.transcripts import RecordingLLM
     from reference.tree_json import tree_from_json
 
     check_outputs(args)
     llm = build_llm(args, ScriptedHouseholdLLM)
-    record, result = run_episode(*DEMO_TASK, seed=0, llm=llm)
+    recording = RecordingLLM(llm)
+    record, result = run_episode(*DEMO_TASK, seed=0, llm=recording if args.html else llm)
     llm.check()  # a failure the search absorbed is still a failure of the run, not a result
     summary = {"task": record["id"], "goal": record["goal_text"], **result.summary(),
                "llm_calls": llm.calls, "prompt_chars": llm.prompt_chars}
     story = account(result, record)
+    if args.html:
+        write_viewer(args.html, episode_trace(summary, result, recording.calls), f"lhref demo: TTA* on {record['id']}")
     if args.dot:
         order = {v["id"]: i + 1 for i, v in enumerate(summary["visits"])}
         root = tree_from_json(summary["tree"])

@@ -30,6 +30,7 @@ def register(sub) -> None:
     parser.add_argument("--trace", type=Path, metavar="FILE",
                         help="write every LLM call, tried action and A* expansion to FILE (JSON; default: none)")
     add_svg_argument(parser)
+    add_html_argument(parser)
     parser.set_defaults(handler=_tta)
 
 
@@ -47,10 +48,17 @@ def add_svg_argument(parser) -> None:
                              "outcome colours, inserted branches dashed; default: none)")
 
 
+def add_html_argument(parser) -> None:
+    parser.add_argument("--html", type=Path, metavar="FILE",
+                        help="also write the episode viewer: one self-contained HTML page that steps through the run "
+                             "(Alg. 1-3, each subtask's A* open list; open it in a browser; default: none)")
+
+
 def check_outputs(args) -> None:
     """Every output path is checked before the episode runs, and no two outputs may be the same file."""
     outputs = {flag: getattr(args, attr, None) for flag, attr in
-               (("--record", "record"), ("--trace", "trace"), ("--svg", "svg"), ("--dot", "dot"))}
+               (("--record", "record"), ("--trace", "trace"), ("--svg", "svg"), ("--dot", "dot"),
+                ("--html", "html"))}
     seen: dict[Path, str] = {}
     for flag, path in outputs.items():
         if path is None:
@@ -98,16 +106,17 @@ def _tta(args) -> int:
     check_outputs(args)
     check_task(args.split, args.difficulty, args.task)
     metered = build_llm(args, ScriptedHouseholdLLM)
-    llm = RecordingLLM(metered) if args.trace else metered
+    llm = RecordingLLM(metered) if args.trace or args.html else metered
     record, result = run_episode(args.split, args.difficulty, args.task, args.seed, llm, args.embedding)
     metered.check()  # a failure the search absorbed is still a failure of the run, not a result
     summary = {"task": record["id"], "goal": record["goal_text"], **result.summary(),
                "llm_calls": metered.calls, "prompt_chars": metered.prompt_chars}
+    if args.trace or args.html:
+        trace = episode_trace(summary, result, llm.calls)
     if args.trace:
-        trace = {**summary, "llm": llm.calls,
-                 "search": [{"id": r.node_id, "subtask": r.subtask, "expansions": r.expansions, "tries": r.tries}
-                            for r in result.runs]}
         files.atomic_write_text(args.trace, json.dumps(trace, indent=1, sort_keys=True) + "\n")
+    if args.html:
+        write_viewer(args.html, trace, f"TTA* on {record['id']}")
     if args.svg:
         write_tree_svg(args.svg, summary, f"TTA* on {record['id']}: {record['goal_text']}")
     if args.json:
@@ -117,6 +126,25 @@ def _tta(args) -> int:
         print()
         print("\n".join(account(result, record)))
     return 0
+
+
+def episode_trace(summary: dict, result, calls: list) -> dict:
+    """What `--trace` writes and the viewer reads: the summary, every LLM call, each visit's A* events."""
+    return {**summary, "llm": calls,
+            "search": [{"id": r.node_id, "subtask": r.subtask, "expansions": r.expansions, "tries": r.tries,
+                        "events": r.events} for r in result.runs]}
+
+
+def write_viewer(path, trace: dict, title: str) -> None:
+    """The episode viewer's page of a TTA* trace (`reference.pictures.viewer`)."""
+    from reference.pictures.viewer import episode_page
+    from reference.pictures.viewer_tta import ViewerError, tta_episode
+
+    try:
+        document = tta_episode(trace)
+    except ViewerError as exc:
+        raise CommandError(f"--html: {exc}") from None
+    files.atomic_write_text(path, episode_page(document, title, trace["goal"]))
 
 
 def write_tree_svg(path, summary: dict, title: str) -> None:
