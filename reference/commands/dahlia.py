@@ -10,12 +10,15 @@ from __future__ import annotations
 import contextlib
 import json
 import sys
+from pathlib import Path
 
 from reference import dahlia
 from reference.commands import CommandError
 from reference.dahlia_examples import EXAMPLE_SEEDS
 from reference.harness import files
 from reference.harness.tabletop import make_llm, run_episode, tabletop_env
+from reference.commands.tta import check_outputs
+from reference.harness.transcripts import RecordingLLM
 
 TABLE3 = ("A", "B", "C", "D", "E", "F", "G", "H", "I", "J")
 TABLE4 = ("G1", "G2", "G3", "G4", "G5", "G6", "G7", "G8", "G9", "G10")
@@ -48,6 +51,12 @@ def register(subparsers) -> None:
     run.add_argument("--render", metavar="DIR", help="write before/after PNGs of every episode into DIR, built aside "
                                                    "and moved in when the run ends (default: none)")
     run.add_argument("--json", action="store_true", help="print one JSON object")
+    run.add_argument("--trace", type=Path, metavar="FILE",
+                     help="write the run with every LLM call (prompts, camera images) and the scene before and after "
+                          "each episode to FILE (JSON; lhref view reads it; default: none)")
+    run.add_argument("--html", type=Path, metavar="FILE",
+                     help="also write the episode viewer: one self-contained HTML page that steps through the "
+                          "episodes (prompt, code, actions, images, verdict, feedback; default: none)")
     run.set_defaults(handler=_dahlia)
 
 
@@ -79,16 +88,26 @@ def _dahlia(args) -> int:
         raise CommandError(f"--max-episodes must be at least 1, got {args.max_episodes}")
     if args.render:
         files.check_output_dir(args.render, "--render folder")
+    check_outputs(args)  # --record, --trace and --html: writable, and no two the same file
     llm = make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout,
                    text_only=args.llm_text_only)
     config = dahlia.Config(max_episodes=args.max_episodes, seed=args.seed)
     tabletop_env(args.task, args.seed)  # bad task / seed: one-line error before anything runs
+    keep = args.trace or args.html
+    recording, views = RecordingLLM(llm), [] if keep else None
     with contextlib.ExitStack() as stack:
         render = stack.enter_context(files.StagedDir(args.render)) if args.render else None
-        result, success, env = run_episode(args.task, args.seed, args.variant, llm, config, render)
+        result, success, env = run_episode(args.task, args.seed, args.variant, recording if keep else llm, config,
+                                           render, views)
         llm.check()  # a dead server or a replay miss is an error, not a failed episode
     episodes = [{"code": e.code, "status": e.status, "error": e.error, "actions": e.actions, "feedback": e.feedback,
                  "helpers": e.helpers, "report": e.report} for e in result.episodes]
+    if keep:
+        trace = run_trace(args, env.instruction, success, result, recording.calls, views)
+    if args.trace:
+        files.atomic_write_text(args.trace, json.dumps(trace, indent=1, sort_keys=True) + "\n")
+    if args.html:
+        write_viewer(args.html, trace)
     if args.json:
         print(json.dumps({"task": args.task, "seed": args.seed, "variant": args.variant,
                           "instruction": env.instruction, "success": success,
@@ -101,6 +120,38 @@ def _dahlia(args) -> int:
     print(f"\nground truth: task {'done' if success else 'not done'} "
           f"(the reporter said {'done' if result.reported_success else 'not done'}); {plural(llm.calls, 'LLM call')}")
     return _exit(result)
+
+
+def run_trace(args, instruction: str, success: bool, result, calls: list, views: list) -> dict:
+    """What `--trace` writes and the viewer reads: the run, each episode for a reader, every LLM call, the scenes."""
+    episodes = []
+    for e in result.episodes:
+        record = e.as_dict()
+        record["code_status"] = code_status(e.status, e.error)
+        record["actions"] = [{**a, "text": action_text(a)} for a in e.actions]
+        episodes.append(record)
+    return {"task": args.task, "seed": args.seed, "variant": args.variant, "instruction": instruction,
+            "success": success, "reported_success": result.reported_success, "error": result.error,
+            "episodes": episodes, "llm": calls, "views": views}
+
+
+def write_viewer(path, trace: dict) -> None:
+    """The episode viewer's page of a DAHLIA trace (`reference.pictures.viewer`)."""
+    from reference.pictures.viewer import episode_page
+    from reference.pictures.viewer_dahlia import dahlia_episode
+    from reference.pictures.viewer_tta import ViewerError
+
+    try:
+        document = dahlia_episode(trace)
+    except ViewerError as exc:
+        raise CommandError(f"--html: {exc}") from None
+    title = f"DAHLIA ({trace['variant']}) on task {trace['task']}, seed {trace['seed']}"
+    files.atomic_write_text(path, episode_page(document, title, trace["instruction"]))
+
+
+def action_text(action: dict) -> str:
+    """One action of the log as the plan called it."""
+    return f"{action['call']}({', '.join(map(repr, action['args']))})"
 
 
 def _exit(result) -> int:
@@ -135,7 +186,7 @@ def episode_account(number: int, episode) -> list[str]:
     lines.append(episode.code.rstrip())
     lines.append(f"--- {plural(len(episode.actions), 'action')}" + (":" if episode.actions else ""))
     for a in episode.actions:
-        lines.append(f"    {a['call']}({', '.join(map(repr, a['args']))})" + ("" if a["ok"] else "   FAILED"))
+        lines.append(f"    {action_text(a)}" + ("" if a["ok"] else "   FAILED"))
     if episode.feedback:
         lines.append("--- feedback for the next episode:")
         lines += ["    " + line for line in episode.feedback]

@@ -21,10 +21,11 @@ FRAME_DOC = ("workspace x in [0.25, 0.75], y in [-0.5, 0.5] metres; areas as [x_
 class TabletopWorld:
     """`dahlia.DahliaWorld` over a reset `TabletopEnv`, as DAHLIA's reporter perceives it (Sec. III-D): the
     names perception gives, and each snapshot as the camera's RGB and depth images (always attached: they
-    are the reporter's only view of where things are). `--render DIR` also writes a labelled picture."""
+    are the reporter's only view of where things are). `--render DIR` also writes a labelled picture;
+    ``views``, when given, collects the scene's objects at each snapshot (the episode viewer draws them)."""
 
-    def __init__(self, env, render_dir: Path | None = None) -> None:
-        self.env, self.render_dir, self.shots = env, render_dir, 0
+    def __init__(self, env, render_dir: Path | None = None, views: list | None = None) -> None:
+        self.env, self.render_dir, self.shots, self.views = env, render_dir, 0, views
 
     @property
     def instruction(self) -> str:
@@ -39,6 +40,8 @@ class TabletopWorld:
     def images(self) -> tuple[str, ...]:
         from llm_stub.openai_compat import png_data_url
         self.save_render()
+        if self.views is not None:
+            self.views.append(self.env.scene()["objects"])
         return tuple(png_data_url(png) for png in self.camera_pngs())
 
     def camera_doc(self) -> dict:
@@ -101,10 +104,11 @@ def make_llm(spec: str, model: str | None = None, record: str | None = None,
 
 
 def run_episode(task: str, seed: int, variant: str, llm, config: dahlia.Config | None = None,
-                render_dir: Path | None = None) -> tuple[dahlia.DahliaResult, bool, object]:
-    """One DAHLIA run on a fresh scene; returns the loop's result, ground-truth success, the env."""
+                render_dir: Path | None = None, views: list | None = None) -> tuple[dahlia.DahliaResult, bool, object]:
+    """One DAHLIA run on a fresh scene; returns the loop's result, ground-truth success, the env.
+    ``views`` collects the scene's objects before and after each episode (`TabletopWorld`)."""
     env = tabletop_env(task, seed)
-    world = TabletopWorld(env, render_dir)
+    world = TabletopWorld(env, render_dir, views)
     result = dahlia.run_dahlia(world, plan_interface(env.api), llm, dahlia.VARIANTS[variant],
                                config or dahlia.Config(seed=seed))
     return result, env.success(), env

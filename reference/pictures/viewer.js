@@ -31,8 +31,9 @@
     return span;
   }
 
-  function firstStep(i) {
+  function firstStep(i) {  // where a node's link goes: its own step, its first visit, or where it was born
     const n = nodes[i];
+    if (n.link !== undefined) return n.link;
     return n.visits.length ? n.visits[0][0] : n.born;
   }
 
@@ -99,7 +100,10 @@
       }
     }
     const focus = step.node !== undefined && step.node !== null ? rows[step.node].link : null;
-    if (focus && focus.scrollIntoView) focus.scrollIntoView({block: "nearest"});
+    if (focus) {  // scroll the tree pane only, never the window: the controls stay where the reader's eyes are
+      const pane = $("treepane"), r = focus.getBoundingClientRect(), p = pane.getBoundingClientRect();
+      if (r.top < p.top || r.bottom > p.bottom) pane.scrollTop += r.top - p.top - p.height / 3;
+    }
   }
 
   // ------------------------------------------------------------------ the paper
@@ -246,13 +250,6 @@
       out.push(e.actions.length ? t : el("p", {}, "(no action ran)"));
       if (e.printed) out.push(el("h3", {}, "Printed"), el("pre", {}, e.printed));
     } else if (step.part === "report") {
-      const box = el("div", {class: "images"});
-      for (const [moment, shots] of [["before", e.before], ["after", e.after]]) {
-        if (shots.scene) box.append(image(shots.scene, "scene", `${moment}: the scene, labelled for people`));
-        shots.camera.forEach((src, k) => box.append(image(src, "camera",
-          `${moment}: the reporter's ${k ? "depth" : "RGB"} camera image`)));
-      }
-      out.push(box);
       const r = e.report || {success: false, residuals: []};
       out.push(el("p", {class: "verdict " + (r.success ? "ok" : "fail"), id: "verdict"},
                   "reporter: " + (r.success ? "task done" : "task not done")));
@@ -264,8 +261,19 @@
           t.append(el("tr", {}, el("td", {}, String(res.object)), el("td", {}, JSON.stringify(res.location)),
                       el("td", {}, String(res.action)), el("td", {}, String(res.target === undefined ? "" : res.target))));
         }
-        out.push(el("h3", {}, "Residuals"), t);
+        out.push(el("h3", {}, "Residuals (what the reporter says is not done yet)"), t);
       }
+      const box = el("table", {class: "images"}, el("tr", {}, el("th", {}, "before the plan"),
+                                                  el("th", {}, "after the plan")));
+      const scenes = el("tr", {}), cameras = el("tr", {});
+      for (const [moment, shots] of [["before", e.before], ["after", e.after]]) {
+        scenes.append(el("td", {}, shots.scene ? image(shots.scene, "scene", `${moment}: the scene, labelled for people`)
+                                               : "(no scene recorded)"));
+        cameras.append(el("td", {}, ...shots.camera.map((src, k) => image(src, "camera",
+          `${moment}: what the reporter saw (${k ? "depth" : "RGB"} camera)`))));
+      }
+      box.append(scenes, cameras);
+      out.push(box);
     } else if (step.part === "feedback") {
       out.push(el("pre", {id: "feedback"}, e.feedback.join("\n") || "(none)"));
     }
@@ -315,6 +323,12 @@
     timer = setInterval(() => { if (current >= last) play(); else show(current + 1); }, 700);
   }
 
+  const LEGEND = doc.kind === "tta"
+    ? [["current", "current"], ["backtrack", "backtrack target"], ["running", "running"], ["ok", "succeeded"],
+       ["fail", "failed"], ["inserted", "inserted by Alg. 2"]]
+    : [["current", "current"], ["running", "running"], ["ok", "reporter: done"], ["fail", "reporter: not done"]];
+  $("legend").append(...LEGEND.map(([cls, text]) => el("span", {class: cls}, text)));
+  if (doc.kind !== "tta") $("fold").remove();
   buildTree();
   $("slider").max = String(last);
   $("slider").addEventListener("input", () => show(parseInt($("slider").value, 10)));
@@ -322,7 +336,7 @@
   $("next").addEventListener("click", () => show(current + 1));
   $("play").addEventListener("click", play);
   $("unfold").addEventListener("click", () => foldAll(() => false));
-  $("fold").addEventListener("click", () => foldAll((i) => !visitedBelow(i)));
+  if ($("fold")) $("fold").addEventListener("click", () => foldAll((i) => !visitedBelow(i)));
   document.addEventListener("keydown", (ev) => {
     if (ev.target && ev.target.tagName === "INPUT") return;  // the slider moves itself and says so by "input"
     if (ev.key === "ArrowRight") { show(current + 1); ev.preventDefault(); }
