@@ -158,14 +158,14 @@
     return row;
   }
 
-  function candidateTable(visit, ids, classOf) {
+  function candidateTable(visit, ids, classOf, id) {
     const head = el("tr", {}, el("th", {}, "#"), el("th", {}, "action (after its path)"));
     for (const [, label] of TERMS) {
       const [term, eq] = label.split(" Eq. ");
       head.append(el("th", {class: "term"}, term, el("small", {}, "Eq. " + eq)));
     }
     head.append(el("th", {class: "term", title: "lengths of the futures the LLM sampled (Eq. 7)"}, "futures"));
-    const t = el("table", {class: "candidates"}, head);
+    const t = el("table", {class: "candidates", id: id}, head);
     for (const k of ids) t.append(candidateRow(visit, k, classOf(k)));
     return t;
   }
@@ -184,12 +184,13 @@
     if (search.popped !== undefined) {
       out.push(el("h3", {}, "Popped and tried"),
                candidateTable(visit, [search.popped], () => "popped" + (visit.candidates[search.popped].valid
-                                                                           ? "" : " invalid")));
+                                                                           ? "" : " invalid"), "popped"));
     }
     if (search.open) {
       out.push(el("h3", {}, `Open list (${search.open.length}), lowest f first`));
-      out.push(search.open.length ? candidateTable(visit, search.open, (k) => search.new.includes(k) ? "new" : "")
-                                  : el("p", {}, "(empty)"));
+      out.push(search.open.length ? candidateTable(visit, search.open, (k) => search.new.includes(k) ? "new" : "",
+                                                   "open")
+                                  : el("p", {id: "open"}, "(empty)"));
     }
     if (tried.length) {
       out.push(el("h3", {}, "Tried so far, in order"));
