@@ -135,8 +135,8 @@ def run_trace(args, instruction: str, success: bool, result, calls: list, views:
             "episodes": episodes, "llm": calls, "views": views}
 
 
-def write_viewer(path, trace: dict) -> None:
-    """The episode viewer's page of a DAHLIA trace (`reference.pictures.viewer`)."""
+def write_viewer(path, trace: dict, where: str = "--html") -> None:
+    """The episode viewer's page of a DAHLIA trace (`reference.pictures.viewer`); errors start with ``where``."""
     from reference.pictures.viewer import episode_page
     from reference.pictures.viewer_dahlia import dahlia_episode
     from reference.pictures.viewer_tta import ViewerError
@@ -144,7 +144,7 @@ def write_viewer(path, trace: dict) -> None:
     try:
         document = dahlia_episode(trace)
     except ViewerError as exc:
-        raise CommandError(f"--html: {exc}") from None
+        raise CommandError(f"{where}: {exc}") from None
     title = f"DAHLIA ({trace['variant']}) on task {trace['task']}, seed {trace['seed']}"
     files.atomic_write_text(path, episode_page(document, title, trace["instruction"]))
 

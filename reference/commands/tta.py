@@ -135,15 +135,15 @@ def episode_trace(summary: dict, result, calls: list) -> dict:
                         "events": r.events} for r in result.runs]}
 
 
-def write_viewer(path, trace: dict, title: str) -> None:
-    """The episode viewer's page of a TTA* trace (`reference.pictures.viewer`)."""
+def write_viewer(path, trace: dict, title: str, where: str = "--html") -> None:
+    """The episode viewer's page of a TTA* trace (`reference.pictures.viewer`); errors start with ``where``."""
     from reference.pictures.viewer import episode_page
     from reference.pictures.viewer_tta import ViewerError, tta_episode
 
     try:
         document = tta_episode(trace)
     except ViewerError as exc:
-        raise CommandError(f"--html: {exc}") from None
+        raise CommandError(f"{where}: {exc}") from None
     files.atomic_write_text(path, episode_page(document, title, trace["goal"]))
 
 

@@ -42,10 +42,10 @@ def _view(args) -> int:
     try:
         if "tree" in trace:
             from reference.commands.tta import write_viewer
-            write_viewer(args.html, trace, f"TTA* on {trace.get('task')}")
+            write_viewer(args.html, trace, f"TTA* on {trace.get('task')}", str(args.trace))
         elif "episodes" in trace:
             from reference.commands.dahlia import write_viewer
-            write_viewer(args.html, trace)
+            write_viewer(args.html, trace, str(args.trace))
         else:
             raise CommandError(f"{args.trace}: neither a TTA* trace (no 'tree') nor a DAHLIA trace (no 'episodes'); "
                                "write one with lhref tta --trace or lhref dahlia --trace")
