@@ -123,6 +123,24 @@ def test_hard_task_shows_each_subtask_search_with_its_open_list(pages, browser):
     clean(b, page)
 
 
+def test_alg2_marks_its_targets_and_inserts_dashed_branches(pages, browser):
+    page, b = pages["hard"], browser
+    visible = "[...document.querySelectorAll({})].filter(e => e.offsetParent !== null && !e.hidden).length"
+    go(b, page, step_of(page, lambda s: s["title"] == "siblings ordered by agreement"))
+    b.evaluate("document.getElementById('unfold').click()")
+    assert b.evaluate(visible.format("'.badge.target'")) == 0 and b.evaluate(visible.format("'a.node.inserted'")) == 0
+    b.key("ArrowRight")  # FindFailures
+    assert text(b, "#steptitle") == f"FindFailures: {len(page.trace['targets'])} failure-prone node(s)"
+    assert b.evaluate(visible.format("'.badge.target'")) == len(page.trace["targets"])
+    b.key("End")
+    b.evaluate("document.getElementById('unfold').click()")
+    inserted = b.evaluate(visible.format("'a.node.inserted'"))
+    tree_nodes = json.dumps(page.trace["tree"]).count('"subtask"') - 1  # the root aside
+    constructed = len({tuple(plan[:j + 1]) for plan in page.trace["plans"] for j in range(len(plan))})  # Alg. 1
+    assert inserted == tree_nodes - constructed > 0
+    clean(b, page)
+
+
 def test_the_page_fits_the_window_and_the_tree_folds(pages, browser):
     page, b = pages["hard"], browser
     last = len(page.document()["steps"])

@@ -27,7 +27,9 @@
     const span = el("span");
     if (n.id !== undefined && n.id !== "") span.append(el("span", {class: "nid"}, "[" + n.id + "] "));
     span.append(n.label !== undefined ? n.label : (n.subtask === null ? "(root)" : n.subtask));
-    if (n.target) span.append(el("span", {class: "badge", title: "failure-prone (Alg. 2 target)"}, "target"));
+    if (n.target !== undefined && n.target !== null) {
+      span.append(el("span", {class: "badge target", title: "failure-prone (Alg. 2 target)"}, "target"));
+    }
     return span;
   }
 
@@ -86,10 +88,12 @@
       if (state) r.link.classList.add(state);
       if (step.node === i) r.link.classList.add("current");
       if (step.backtrack === i) r.link.classList.add("backtrack");
+      const target = r.link.querySelector(".badge.target");
+      if (target) target.hidden = s < n.target;  // a target once FindFailures has found it
       if (r.badge) { r.badge.remove(); r.badge = null; }
-      if (count) {
-        r.badge = el("span", {class: "badge visit", title: "visit number"}, doc.kind === "tta" ? "visit " + count : "");
-        if (doc.kind === "tta") r.link.append(r.badge);
+      if (count && doc.kind === "tta") {  // an episode's label already says what it is
+        r.badge = el("span", {class: "badge visit", title: "visit number"}, "visit " + count);
+        r.link.append(r.badge);
       }
     });
     for (const i of [step.node, step.backtrack]) {

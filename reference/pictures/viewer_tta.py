@@ -55,7 +55,7 @@ class EpisodeBuilder:
             parent = node_id.rpartition(".")[0] if "." in node_id else ("" if node_id else None)
             self.index[node_id] = len(self.nodes)
             self.nodes.append({"id": node_id, "subtask": node.subtask, "parent": None if parent is None
-                               else self.index[parent], "born": 0, "inserted": False, "target": False,
+                               else self.index[parent], "born": 0, "inserted": False, "target": None,
                                "visits": []})
         self.strings: list[str] = []
         self._string_index: dict[str, int] = {}
@@ -159,12 +159,12 @@ def _expand_steps(book: EpisodeBuilder, plans: list[list[str]], trace: dict) -> 
     if tree_to_json(_expanded(plans, recorded, config)) != trace["tree"]:
         raise ViewerError("tree: the recorded tree does not follow from the plans and the recorded alternatives")
     target_nodes = [book.node_at(subtask_path(target)) for target in targets]
-    for n in target_nodes:
-        book.nodes[n]["target"] = True
     names = ", ".join(f"[{book.nodes[n]['id']}] {book.nodes[n]['subtask']}" for n in target_nodes) or "none"
-    book.step("Alg. 2", f"FindFailures: {len(targets)} failure-prone node(s)", f"Subtasks of a failure-prone type "
-              f"that name a location, in pre-order: {names}.", refs=("Alg. 2 l.3", "Alg. 2 l.18"),
-              lines=(("alg2", 2), ("alg2", 3), ("alg2", 18), ("alg2", 19)), targets=target_nodes)
+    found = book.step("Alg. 2", f"FindFailures: {len(targets)} failure-prone node(s)", f"Subtasks of a failure-prone "
+                      f"type that name a location, in pre-order: {names}.", refs=("Alg. 2 l.3", "Alg. 2 l.18"),
+                      lines=(("alg2", 2), ("alg2", 3), ("alg2", 18), ("alg2", 19)), targets=target_nodes)
+    for n in target_nodes:
+        book.nodes[n]["target"] = found  # a target from the step FindFailures found it on
     known = set(_paths(_expanded(plans, [], config)))
     for t, (target, answer) in enumerate(zip(target_nodes, recorded)):
         book.step("Alg. 2", f"LLM.Generate([{book.nodes[target]['id']}] {book.nodes[target]['subtask']})",
@@ -182,7 +182,7 @@ def _expand_steps(book: EpisodeBuilder, plans: list[list[str]], trace: dict) -> 
             head = born[0]
             step = book.step("Alg. 2", f"new branch [{book.nodes[head]['id']}] {book.nodes[head]['subtask']}",
                              f"ConstructBranch makes the plan a chain of {len(born)} node(s); InsertSibling puts it "
-                             f"right of the target's last inserted branch.", refs=("Alg. 2 l.8", "Alg. 2 l.9"),
+                             f"right of the target, or of the branch inserted for it before.", refs=("Alg. 2 l.8", "Alg. 2 l.9"),
                              lines=(("alg2", 8), ("alg2", 9), ("alg2", 10)), node=head)
             for n in born:
                 book.nodes[n]["born"], book.nodes[n]["inserted"] = step, True
