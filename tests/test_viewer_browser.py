@@ -246,8 +246,10 @@ def test_screenshots_at_1280_by_800(pages, browser, tmp_path):
     folder = Path(os.environ.get("LHREF_SCREENSHOTS") or tmp_path)
     b = browser
     b.resize(1280, 800)
+    b.send("Emulation.setScrollbarsHidden", {"hidden": True})
     views = {"demo": step_of(pages["demo"], lambda s: "FAILED" in s["title"]),
-             "hard": step_of(pages["hard"], lambda s: "the nearest ancestor" in s.get("note", "")),
+             "hard": step_of(pages["hard"], lambda s: s["phase"] == "A*" and "popped" in s["search"]
+                             and len(s["search"]["open"]) >= 5),  # a try with a long open list
              "dahlia": step_of(pages["dahlia"], lambda s: s.get("part") == "report")}
     for name, step in views.items():
         go(b, pages[name], step)
@@ -255,3 +257,4 @@ def test_screenshots_at_1280_by_800(pages, browser, tmp_path):
         assert png_size(shot) == (1280, 800)
         (folder / f"viewer-{name}.png").write_bytes(shot)
         clean(b, pages[name])
+    b.send("Emulation.setScrollbarsHidden", {"hidden": False})
