@@ -182,9 +182,9 @@ def test_view_refuses_what_is_not_a_trace(pages, tmp_path):
 def test_html_on_the_path_of_another_output_is_refused_before_any_work(tmp_path):
     same = str(tmp_path / "same")
     for command in (["tta", "--task", "3", "--trace", same], ["dahlia", "--task", "A", "--trace", same],
-                    ["demo", "--svg", same], ["view", same]):
+                    ["demo", "--svg", same], ["view", same], ["dahlia", "--task", "A", "--render", same]):
         line = one_error_line(lhref(*command, "--html", same))
-        assert "same file" in line, line
+        assert "same file" in line or "same path" in line, line
     assert not Path(same).exists()
     assert "--fig2" in one_error_line(lhref("demo", "--fig2", "--html", str(tmp_path / "x.html")))
     assert "no such directory" in one_error_line(lhref("tta", "--html", str(tmp_path / "missing" / "x.html")))
@@ -202,3 +202,13 @@ def test_a_search_event_that_pops_another_action_is_refused(pages):
     pops[0]["popped"], pops[1]["popped"] = pops[1]["popped"], pops[0]["popped"]
     with pytest.raises(ViewerError, match="not its action"):
         tta_episode(trace)
+
+
+def test_a_run_with_no_subtask_ends_in_failure_without_visits(pages):
+    trace = pages["hard"].trace
+    empty = {**trace, "plans": [[], [], []], "tree": {"subtask": None, "children": []}, "targets": [], "visits": [],
+             "subtasks": [], "search": [], "status": "FAILURE",
+             "llm": [c for c in trace["llm"] if c["request"]["purpose"] == "plan"]}
+    doc = tta_episode(empty)
+    assert doc["visits"] == [] and len(doc["nodes"]) == 1
+    assert doc["steps"][-1]["title"] == "no subtask in any plan: FAILURE"

@@ -88,6 +88,9 @@ def _dahlia(args) -> int:
         raise CommandError(f"--max-episodes must be at least 1, got {args.max_episodes}")
     if args.render:
         files.check_output_dir(args.render, "--render folder")
+        for flag in ("record", "trace", "html"):
+            if getattr(args, flag) is not None and Path(getattr(args, flag)).resolve() == Path(args.render).resolve():
+                raise CommandError(f"--{flag} and --render name the same path {args.render}; give them different ones")
     check_outputs(args)  # --record, --trace and --html: writable, and no two the same file
     llm = make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout,
                    text_only=args.llm_text_only)

@@ -110,6 +110,8 @@ def dahlia_episode(trace: dict) -> dict:
                   "The whole plan runs open loop in the sandbox against the manipulation API; each action is logged."),
                  ("report", "DAHLIA Sec. III-D", f"episode {number}: the reporter judges",
                   "The reporter compares the observations before and after with the instruction.")]
+        if record.get("report") is None:  # the planner's call failed: no plan ran, nobody judged
+            parts = parts[:2]
         if record.get("feedback") and not verdict:
             parts.append(("feedback", "DAHLIA Sec. III-D", f"episode {number}: feedback",
                           "What goes into the next episode's prompt." if replanning or trace["variant"] in

@@ -22,6 +22,7 @@ from reference.tree_json import node_ids, nodes_by_id, preorder, tree_from_json,
 from reference.tta import TTAConfig, located_subtask_rule
 
 SCORE_TERMS = ("c_path", "c_state", "c_action", "c_key", "g", "h", "f")
+COST_EQUATIONS = tuple(f"Eq. {n}" for n in range(1, 10))  # what an expansion's scores are made of
 
 
 class ViewerError(ValueError):
@@ -95,11 +96,20 @@ def tta_episode(trace: dict) -> dict:
     _expand_steps(book, plans, trace)
     visits = _execute_steps(book, trace)
     status = trace.get("status", "")
+    if final.is_leaf:  # G5: no planner proposed a subtask, so there is no tree to execute
+        book.step("result", "no subtask in any plan: FAILURE", "With no subtask there is no tree to execute; the "
+                  "episode fails with no visits (docs/spec-notes.md G5), not Alg. 3's SUCCESS of an empty tree (D1).",
+                  refs=("TTA* Sec. III-A",))
+        return _document(book, trace, plans, visits, status)
     book.step("result", f"Alg. 3 returns {status}",
               f"SR {int(bool(trace.get('success')))}, GCR {trace.get('gcr', 0):.2f}, Exec {trace.get('exec', 0):.2f}; "
               f"{len(visits)} visits, {trace.get('llm_calls', len(trace['llm']))} LLM calls.",
               refs=("Alg. 3 l.12" if status == "SUCCESS" else "Alg. 3 l.2",),
               lines=(("alg3", 12 if status == "SUCCESS" else 2),))
+    return _document(book, trace, plans, visits, status)
+
+
+def _document(book: EpisodeBuilder, trace: dict, plans: list, visits: list, status: str) -> dict:
     return {"kind": "tta", "task": trace["task"], "goal": trace["goal"], "plans": plans, "nodes": book.nodes,
             "steps": book.steps, "visits": visits, "strings": book.strings,
             "summary": {"success": bool(trace.get("success")), "gcr": trace.get("gcr"), "exec": trace.get("exec"),
@@ -202,9 +212,10 @@ def _execute_steps(book: EpisodeBuilder, trace: dict) -> list[dict]:
                  "actions": run["actions"], "tried": run["tried"], "valid": run["valid"], "candidates": []}
         visits_out.append(visit)
         label = f"visit {v + 1}: [{run['id']}] {run['subtask']}"
+        first = next((e["observation"] for e in search.get("events", ()) if "observation" in e), None)
         start = book.step("Alg. 3", label, "Execute(node) runs the subtask's A* from the current world state.",
                           refs=("Alg. 3 l.4", "TTA* Sec. III-B"), lines=(("alg3", 4),), node=node, visit=v,
-                          search={"start": True})
+                          search={"start": True}, observation=None if first is None else book.text(first))
         _search_steps(book, visit, v, search, label)
         end = book.step("Alg. 3", *_outcome(book, run, v), node=node, visit=v, search={"end": True},
                         **_backtrack(book, run, v, runs))
@@ -233,7 +244,7 @@ def _search_steps(book: EpisodeBuilder, visit: dict, v: int, search: dict, label
             book.step("A*", f"{label}: expansion {event['expand'] + 1}",
                       f"After {where}, the LLM proposes {len(new)} distinct candidate action(s); each is scored "
                       "f = g + h against D_expert and pushed on the open list.",
-                      refs=("TTA* Sec. III-B", "Eq. 1", "Eq. 2", "Eq. 6"), node=visit["node"], visit=v,
+                      refs=("TTA* Sec. III-B",) + COST_EQUATIONS, node=visit["node"], visit=v,
                       observation=seen, search={"open": _ordered(open_set, candidates), "new": new})
             continue
         tried, popped = tries[event["try"]], event["popped"]
