@@ -212,3 +212,13 @@ def test_a_run_with_no_subtask_ends_in_failure_without_visits(pages):
     doc = tta_episode(empty)
     assert doc["visits"] == [] and len(doc["nodes"]) == 1
     assert doc["steps"][-1]["title"] == "no subtask in any plan: FAILURE"
+
+
+def test_a_real_model_run_that_proposed_no_subtask_shows_what_the_planners_wrote(tmp_path):
+    recording = ROOT / "fixtures/recorded/smollm2-135m-instruct-q4_1-tta-base-simple-0000.jsonl"
+    assert main(["view", str(recording), "--html", str(tmp_path / "small.html")]) == 0
+    doc = data_block((tmp_path / "small.html").read_text(encoding="utf-8"))
+    plans = [json.loads(line) for line in recording.read_text(encoding="utf-8").splitlines() if line.strip()]
+    written = [call["response"]["texts"][0] for call in plans if call["request"]["purpose"] == "plan"]
+    assert [doc["strings"][k] for k in doc["steps"][0]["answers"]] == written
+    assert doc["steps"][-1]["title"] == "no subtask in any plan: FAILURE"

@@ -105,7 +105,8 @@ def test_hard_task_shows_each_subtask_search_with_its_open_list(pages, browser):
     step = step_of(page, lambda s: s["phase"] == "A*" and s.get("visit") == v)
     go(b, page, step)  # the first expansion of that visit
     assert count(b, "#open tr.new") == len(first)
-    shown = b.evaluate("[...document.querySelectorAll('#open tr')].slice(1).map(r => [...r.cells].map(c => c.textContent))")
+    shown = b.evaluate("[...document.querySelectorAll('#open tr')].slice(1)"
+                       ".map(r => [...r.cells].map(c => c.textContent))")
     assert sorted((row[1], row[6], row[7], row[8]) for row in shown) == \
         sorted((c["action"], f"{c['g']:.4f}", f"{c['h']:.4f}", f"{c['f']:.4f}") for c in first)
 
@@ -114,7 +115,8 @@ def test_hard_task_shows_each_subtask_search_with_its_open_list(pages, browser):
     assert text(b, "#steptitle").endswith(f"try 1: {tried['action']}")
     assert b.evaluate("document.querySelector('#popped tr.popped').cells[1].textContent").endswith(tried["action"])
     assert b.evaluate("document.querySelector('#popped tr.popped').cells[8].textContent") == f"{tried['f']:.4f}"
-    opened = b.evaluate("[...document.getElementById('open').rows].slice(1).map(r => parseFloat(r.cells[8].textContent))")
+    opened = b.evaluate("[...document.getElementById('open').rows].slice(1)"
+                        ".map(r => parseFloat(r.cells[8].textContent))")
     assert len(opened) == len(first) - 1  # what is left of the open list, lowest f first
     assert opened == sorted(opened) and all(f >= round(tried["f"], 4) for f in opened)
     assert text(b, "#visitline").startswith(f"visit {v + 1} of {len(page.trace['visits'])}:")

@@ -28,7 +28,8 @@ def register(sub) -> None:
     add_llm_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     parser.add_argument("--trace", type=Path, metavar="FILE",
-                        help="write every LLM call, tried action and A* expansion to FILE (JSON; default: none)")
+                        help="write every LLM call, tried action and A* expansion (and their order) to FILE "
+                             "(JSON; lhref view reads it; default: none)")
     add_svg_argument(parser)
     add_html_argument(parser)
     parser.set_defaults(handler=_tta)

@@ -250,8 +250,9 @@
       out.push(el("h3", {}, `Action log (${e.actions.length})`));
       const t = el("table", {id: "actions"}, el("tr", {}, el("th", {}, "#"), el("th", {}, "call"),
                                                 el("th", {}, "outcome")));
-      e.actions.forEach((a, k) => t.append(el("tr", {class: a.ok ? "" : "invalid"}, el("td", {class: "num"},
-                                             String(k + 1)), el("td", {}, a.text), el("td", {}, a.ok ? "ok" : "FAILED"))));
+      e.actions.forEach((a, k) => t.append(el("tr", {class: a.ok ? "" : "invalid"},
+                                              el("td", {class: "num"}, String(k + 1)), el("td", {}, a.text),
+                                              el("td", {}, a.ok ? "ok" : "FAILED"))));
       out.push(e.actions.length ? t : el("p", {}, "(no action ran)"));
       if (e.printed) out.push(el("h3", {}, "Printed"), el("pre", {}, e.printed));
     } else if (step.part === "report") {
@@ -264,7 +265,8 @@
                                                    el("th", {}, "still to be"), el("th", {}, "target")));
         for (const res of r.residuals) {
           t.append(el("tr", {}, el("td", {}, String(res.object)), el("td", {}, JSON.stringify(res.location)),
-                      el("td", {}, String(res.action)), el("td", {}, String(res.target === undefined ? "" : res.target))));
+                      el("td", {}, String(res.action)),
+                      el("td", {}, String(res.target === undefined ? "" : res.target))));
         }
         out.push(el("h3", {}, "Residuals (what the reporter says is not done yet)"), t);
       }
@@ -272,8 +274,8 @@
                                                   el("th", {}, "after the plan")));
       const scenes = el("tr", {}), cameras = el("tr", {});
       for (const [moment, shots] of [["before", e.before], ["after", e.after]]) {
-        scenes.append(el("td", {}, shots.scene ? image(shots.scene, "scene", `${moment}: the scene, labelled for people`)
-                                               : "(no scene recorded)"));
+        const caption = `${moment}: the scene, labelled for people`;
+        scenes.append(el("td", {}, shots.scene ? image(shots.scene, "scene", caption) : "(no scene recorded)"));
         cameras.append(el("td", {}, ...shots.camera.map((src, k) => image(src, "camera",
           `${moment}: what the reporter saw (${k ? "depth" : "RGB"} camera)`))));
       }
@@ -306,6 +308,8 @@
     const detail = $("detail");
     detail.replaceChildren();
     if (step.plans) detail.append(plansTable());
+    (step.answers || []).forEach((k, i) => detail.append(el("details", {class: "answer"},
+      el("summary", {}, `planner ${i + 1}'s answer, as the LLM wrote it`), el("pre", {}, doc.strings[k]))));
     if (step.search && doc.kind === "tta") detail.append(...searchDetail(current, step));
     if (step.episode !== undefined) detail.append(...episodeDetail(step));
     if (step.observation !== undefined && step.observation !== null) {

@@ -92,9 +92,12 @@ def dahlia_episode(trace: dict) -> dict:
             "code_status": record.get("code_status", record["status"]),
             "actions": [{"text": a.get("text", a.get("call", "?")), "ok": bool(a.get("ok"))}
                         for a in record.get("actions", [])],
-            "printed": record.get("printed", ""), "report": record.get("report"), "feedback": record.get("feedback", []),
-            "before": {"camera": before, "scene": _scene(views, 2 * e, trace["instruction"], f"episode {number}, before")},
-            "after": {"camera": after, "scene": _scene(views, 2 * e + 1, trace["instruction"], f"episode {number}, after")},
+            "printed": record.get("printed", ""), "report": record.get("report"),
+            "feedback": record.get("feedback", []),
+            "before": {"camera": before, "scene": _scene(views, 2 * e, trace["instruction"],
+                                                         f"episode {number}, before")},
+            "after": {"camera": after, "scene": _scene(views, 2 * e + 1, trace["instruction"],
+                                                       f"episode {number}, after")},
         })
         verdict = bool((record.get("report") or {}).get("success"))
         head = len(steps)

@@ -90,8 +90,11 @@ def tta_episode(trace: dict) -> dict:
         raise ViewerError(f"tree: {exc}") from None
     book = EpisodeBuilder(final)
     plans = [list(p) for p in trace["plans"]]
+    answers = [book.text(_first_text(c)) for c in trace["llm"] if isinstance(c, dict)
+               and isinstance(c.get("request"), dict) and c["request"].get("purpose") == "plan"]
     book.step("Sec. III-A", f"{len(plans)} planners propose subtask sequences", "One plan request per planner "
-              "style; each answer parsed into subtasks.", refs=("TTA* Sec. III-A",), plans=True)
+              "style; each answer parsed into subtasks (lines that do not parse are dropped).",
+              refs=("TTA* Sec. III-A",), plans=True, answers=answers)
     _construct_steps(book, plans)
     _expand_steps(book, plans, trace)
     visits = _execute_steps(book, trace)
@@ -114,6 +117,13 @@ def _document(book: EpisodeBuilder, trace: dict, plans: list, visits: list, stat
             "steps": book.steps, "visits": visits, "strings": book.strings,
             "summary": {"success": bool(trace.get("success")), "gcr": trace.get("gcr"), "exec": trace.get("exec"),
                         "status": status, "llm_calls": trace.get("llm_calls")}}
+
+
+def _first_text(call: dict) -> str:
+    texts = call.get("response", {}).get("texts")
+    if not isinstance(texts, list) or not texts or not isinstance(texts[0], str):
+        raise ViewerError("llm: a plan call without an answer")
+    return texts[0]
 
 
 def _construct_steps(book: EpisodeBuilder, plans: list[list[str]]) -> None:
@@ -192,7 +202,8 @@ def _expand_steps(book: EpisodeBuilder, plans: list[list[str]], trace: dict) -> 
             head = born[0]
             step = book.step("Alg. 2", f"new branch [{book.nodes[head]['id']}] {book.nodes[head]['subtask']}",
                              f"ConstructBranch makes the plan a chain of {len(born)} node(s); InsertSibling puts it "
-                             f"right of the target, or of the branch inserted for it before.", refs=("Alg. 2 l.8", "Alg. 2 l.9"),
+                             "right of the target, or of the branch inserted for it before.",
+                             refs=("Alg. 2 l.8", "Alg. 2 l.9"),
                              lines=(("alg2", 8), ("alg2", 9), ("alg2", 10)), node=head)
             for n in born:
                 book.nodes[n]["born"], book.nodes[n]["inserted"] = step, True
