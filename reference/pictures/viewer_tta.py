@@ -192,14 +192,14 @@ def _expand_steps(book: EpisodeBuilder, plans: list[list[str]], trace: dict) -> 
                   refs=("Alg. 2 l.5",), lines=(("alg2", 5), ("alg2", 6)), node=target)
         for b, plan in enumerate(answer):
             grown = _paths(_expanded(plans, recorded[:t] + [answer[:b + 1]], config))
-            born = sorted((book.node_at(p) for p in set(grown) - known), key=lambda n: book.nodes[n]["id"])
+            born = sorted((book.node_at(p) for p in set(grown) - known), key=lambda n: len(book.nodes[n]["id"]))
             known |= set(grown)
             if not born:
                 book.step("Alg. 2", "branch skipped", f"The branch {' -> '.join(plan) or '(empty)'} starts with a "
                           "subtask a sibling already carries (docs/spec-notes.md D4).", refs=("Alg. 2 l.7",),
                           lines=(("alg2", 7),), node=target)
                 continue
-            head = born[0]
+            head = born[0]  # the chain's first node: the shortest id
             step = book.step("Alg. 2", f"new branch [{book.nodes[head]['id']}] {book.nodes[head]['subtask']}",
                              f"ConstructBranch makes the plan a chain of {len(born)} node(s); InsertSibling puts it "
                              "right of the target, or of the branch inserted for it before.",
