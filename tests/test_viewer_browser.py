@@ -125,6 +125,23 @@ def test_hard_task_shows_each_subtask_search_with_its_open_list(pages, browser):
     clean(b, page)
 
 
+def test_alg1_shows_its_own_order_until_the_ordering_by_agreement(pages, browser):
+    page, b = pages["demo"], browser
+    top = "[...document.querySelectorAll('#tree > ul > li > ul > li:not(.unborn)')].map(li => li.querySelector('a')" \
+          ".textContent.replace(/^\\[[^\\]]*\\] /, '').replace(/(target|visit \\d+)/g, ''))"
+    ordering = step_of(page, lambda s: s["title"] == "siblings ordered by agreement")
+    go(b, page, ordering - 1)  # Alg. 1 is done: its root's children in order of first appearance
+    built = list(dict.fromkeys(plan[0] for plan in page.summary["plans"] if plan))
+    assert b.evaluate(top) == built
+    b.key("ArrowRight")  # the ordering by agreement (D9): the trunk is where most planners agree
+    final = [child["subtask"] for child in page.summary["tree"]["children"]]
+    assert b.evaluate(top) == [s for s in final if s in built]
+    assert built != b.evaluate(top)  # the demo's planners disagree on where to start
+    b.key("ArrowLeft")
+    assert b.evaluate(top) == built
+    clean(b, page)
+
+
 def test_alg2_marks_its_targets_and_inserts_dashed_branches(pages, browser):
     page, b = pages["hard"], browser
     visible = "[...document.querySelectorAll({})].filter(e => e.offsetParent !== null && !e.hidden).length"

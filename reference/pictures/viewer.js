@@ -51,13 +51,27 @@
         li.classList.toggle("folded");
         toggle.textContent = li.classList.contains("folded") ? "▸" : "▾";
       });
-      rows[i] = {li, link, toggle, badge: null};
-      if (children[i].length) li.append(el("ul", {class: "tree"}, ...children[i].map(build)));
+      rows[i] = {li, link, toggle, badge: null, list: null};
+      if (children[i].length) li.append(rows[i].list = el("ul", {class: "tree"}, ...children[i].map(build)));
       return li;
     }
     const roots = nodes.map((n, i) => i).filter((i) => nodes[i].parent === null);
     const top = el("ul", {class: "tree"}, ...roots.map(build));
     $("tree").append(top);
+  }
+
+  // Before the ordering by agreement (TTA* D9) siblings stand in Alg. 1's order of first appearance.
+  let builtOrder = false;
+  function arrange(s) {
+    const early = doc.reordered !== undefined && s < doc.reordered;
+    if (early === builtOrder) return;
+    builtOrder = early;
+    const rank = (i) => nodes[i].built_order === undefined ? 1e9 : nodes[i].built_order;  // inserted: last, stable
+    nodes.forEach((n, i) => {
+      if (!rows[i].list) return;
+      const order = early ? children[i].slice().sort((a, b) => rank(a) - rank(b)) : children[i];
+      for (const c of order) rows[i].list.append(rows[c].li);  // append moves an element: no copy is made
+    });
   }
 
   function foldAll(test) {
@@ -74,6 +88,7 @@
 
   function paintTree(s) {
     const step = steps[s];
+    arrange(s);
     nodes.forEach((n, i) => {
       const r = rows[i];
       r.li.classList.toggle("unborn", n.born > s);

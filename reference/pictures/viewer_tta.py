@@ -60,6 +60,7 @@ class EpisodeBuilder:
                                "visits": []})
         self.strings: list[str] = []
         self._string_index: dict[str, int] = {}
+        self.reordered = 0  # the step from which siblings stand in their final order
 
     def text(self, value: str) -> int:
         """A long text (an observation) once in the page's string table; steps refer to it by number."""
@@ -114,6 +115,7 @@ def tta_episode(trace: dict) -> dict:
 
 def _document(book: EpisodeBuilder, trace: dict, plans: list, visits: list, status: str) -> dict:
     return {"kind": "tta", "task": trace["task"], "goal": trace["goal"], "plans": plans, "nodes": book.nodes,
+            "reordered": book.reordered,
             "steps": book.steps, "visits": visits, "strings": book.strings,
             "summary": {"success": bool(trace.get("success")), "gcr": trace.get("gcr"), "exec": trace.get("exec"),
                         "status": status, "llm_calls": trace.get("llm_calls")}}
@@ -146,10 +148,15 @@ def _construct_steps(book: EpisodeBuilder, plans: list[list[str]]) -> None:
                 f"No child of [{parent_id}] carries this subtask: a new node is added as its child.",
                 refs=("Alg. 1 l.8", "Alg. 1 l.9"), lines=(("alg1", 7), ("alg1", 8), ("alg1", 9), ("alg1", 10)),
                 node=node)
-    book.step("Sec. III-A", "siblings ordered by agreement", "Every node's children are ordered by how many plans "
-              "pass through them, most first, so that the leftmost branch, the default execution path, is where "
-              "most planners agree (docs/spec-notes.md D9). The tree is drawn in its final order throughout.",
-              refs=("TTA* Sec. III-A",))
+    constructed = construct(plans)  # Alg. 1's own sibling order (first appearance), shown until the reordering
+    for node_id, node in preorder(constructed):
+        if node.parent is not None:
+            book.nodes[book.node_at(subtask_path(node))]["built_order"] = int(node_id.rpartition(".")[2])
+    book.reordered = book.step(
+        "Sec. III-A", "siblings ordered by agreement", "Every node's children are ordered by how many plans pass "
+        "through them, most first, so that the leftmost branch, the default execution path, is where most planners "
+        "agree (docs/spec-notes.md D9). Until here the tree shows Alg. 1's order (first appearance); node ids are "
+        "those of the final tree throughout.", refs=("TTA* Sec. III-A",))
 
 
 def _recorded_alternatives(trace: dict, config: TTAConfig) -> list[list[list[str]]]:
