@@ -230,7 +230,7 @@ def check_paths(outputs: dict, inputs: dict | None = None, folders: frozenset = 
             if is_output and other_is_output:
                 raise InputError(f"{other} and {flag} name the same file {path}; give them different files")
             (output, written), read = ((other, other_path), flag) if other_is_output else ((flag, path), other)
-            raise InputError(f"{output} {written} is {read}; write it to another file")
+            raise InputError(f"{output} {written} is {read} (both name the same file); write it to another file")
 
 
 def _same_file(a, b) -> bool:
