@@ -1,14 +1,18 @@
-"""`lhref golden check|regen|run|gen|compare|list`: the golden vectors (fixtures/golden/, see its README.md)."""
+"""`lhref golden check|regen|run|gen|compare|conform|list`: the golden vectors (fixtures/golden/, see its README.md)."""
 
 from __future__ import annotations
 
+import argparse
 import json
+import shlex
 import sys
 from pathlib import Path
 
 from reference import golden
 from reference.commands import CommandError
+from reference.golden import conform as golden_conform
 from reference.golden import tools as golden_tools
+from reference.golden.port import SUITE_VARIABLE, PortError
 from reference.harness import files
 
 
@@ -59,6 +63,26 @@ def register(sub) -> None:
     compare.add_argument("actual", type=Path, help="outputs of your port")
     compare.set_defaults(handler=_compare)
 
+    conform = golden_sub.add_parser(
+        "conform", help="check a port: every vector, generated and hostile inputs, the papers' invariants",
+        description="Run the port's program over each suite's golden inputs, generated inputs and (with --hostile) "
+                    "hostile inputs, compare its answers with the reference's (as `golden compare` does), check "
+                    "the papers' invariants on its own answers, and print one line per suite and the first "
+                    "disagreements shrunk to small inputs. The program speaks `golden run`'s protocol: it gets "
+                    f"the suite as its last argument (and in ${SUITE_VARIABLE}), reads one input per stdin "
+                    "line and writes one JSON answer per line. A crash, a hang, too few lines or invalid JSON is "
+                    "a failure. Exit status 0 only when every suite holds, 1 otherwise.")
+    conform.add_argument("--port", required=True, metavar="CMD",
+                         help="the port's command line, split like a shell would (e.g. \"node port.mjs\")")
+    conform.add_argument("--suites", metavar="S,...", help="comma-separated suites (default: every suite)")
+    conform.add_argument("--n", type=files.int_arg, default=100, help="generated inputs per suite (default 100)")
+    conform.add_argument("--seed", type=files.seed_arg, default=0, help="seed of the generated inputs (default 0)")
+    conform.add_argument("--hostile", action="store_true", help="also send the documented hostile inputs")
+    conform.add_argument("--timeout", type=_seconds, default=10.0, metavar="SECONDS",
+                         help="the longest wait for one answer line (default 10)")
+    conform.add_argument("--json", action="store_true", help="print the report as one JSON object")
+    conform.set_defaults(handler=_conform)
+
     listing = golden_sub.add_parser("list", help="list the suites and their case counts",
                                     description="Print one line per suite: its name, a tab, and how many cases its "
                                                 "generator makes.")
@@ -108,34 +132,8 @@ def _run(args) -> int:
     for number, raw in enumerate(sys.stdin.buffer, start=1):
         if not raw.strip():
             continue
-        print(golden.compact_json(_answer(suite, raw, number)), flush=True)
+        print(golden.compact_json(golden_tools.answer_line(suite, raw, number)), flush=True)
     return 0
-
-
-def _answer(suite: golden.Suite, raw: bytes, number: int) -> dict:
-    """The expected object for one stdin line, or {"error": ...} naming the line."""
-    try:
-        data = json.loads(raw.decode("utf-8"), parse_constant=_refuse_constant)
-    except UnicodeDecodeError as exc:
-        return {"error": f"stdin line {number}: not UTF-8 ({exc.reason} at byte {exc.start})"}
-    except (ValueError, RecursionError) as exc:
-        return {"error": f"stdin line {number}: not valid JSON: {exc}"}
-    try:
-        output = golden.run_input(suite, data)
-        golden.compact_json(output)  # a result JSON cannot carry (an overflow to infinity) is out of the domain
-    except golden.CaseError as exc:
-        return {"error": f"stdin line {number}: {exc}"}
-    except RecursionError:
-        return {"error": f"stdin line {number}: input: nested too deeply"}
-    except ValueError as exc:
-        if "JSON compliant" not in str(exc):
-            raise
-        return {"error": f"stdin line {number}: input: the result overflows ({exc})"}
-    return output
-
-
-def _refuse_constant(name: str) -> None:
-    raise ValueError(f"{name} is not JSON")
 
 
 def _gen(args) -> int:
@@ -159,6 +157,40 @@ def _compare(args) -> int:
         print(f"line {line}: {problem}")
     print(f"golden compare: {result.agree} agree, {len(result.differences)} differ")
     return 1 if result.differences else 0
+
+
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
+    if not 0 < value <= 86400:
+        raise argparse.ArgumentTypeError(f"expected seconds in (0, 86400], got {text!r}")
+    return value
+
+
+def _conform(args) -> int:
+    try:
+        argv = shlex.split(args.port)
+    except ValueError as exc:
+        raise CommandError(f"--port: {exc}") from None
+    if not argv:
+        raise CommandError("--port: the command is empty")
+    if args.n < 0:
+        raise CommandError(f"--n must be >= 0, got {args.n}")
+    names = list(golden.all_suites()) if args.suites is None else [s.strip() for s in args.suites.split(",")]
+    suites = [_suite(name) for name in names]
+    progress = (lambda name: print(f"conform: {name} ...", file=sys.stderr, flush=True)) if sys.stderr.isatty() \
+        else None
+    try:
+        reports = golden_conform.conform(argv, suites, args.n, args.seed, args.hostile, args.timeout, progress)
+    except PortError as exc:
+        raise CommandError(str(exc)) from None
+    if args.json:
+        print(json.dumps(golden_conform.to_json(argv, reports), ensure_ascii=False, sort_keys=True))
+    else:
+        sys.stdout.write(golden_conform.render(args.port, reports))
+    return 0 if golden_conform.ok(reports) else 1
 
 
 def _list(args) -> int:

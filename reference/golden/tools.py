@@ -17,7 +17,7 @@ import json
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 
-from reference.golden.vectors import CaseError, Suite, is_error
+from reference.golden.vectors import CaseError, Suite, compact_json, is_error, run_input
 from reference.rng import seeded_rng
 
 
@@ -28,6 +28,34 @@ def generate(suite: Suite, n: int, seed: int) -> Iterator[dict]:
         raise CaseError(f"--n must be >= 0, got {n}")
     for i in range(n):
         yield suite.generate(seeded_rng(f"{suite.name}/gen/{seed}/{i}"))
+
+
+def answer_line(suite: Suite, raw: bytes, number: int) -> dict:
+    """What `lhref golden run` answers to one line of stdin: the expected object, or {"error": ...} naming the line."""
+    try:
+        data = json.loads(raw.decode("utf-8"), parse_constant=_refuse)
+    except UnicodeDecodeError as exc:
+        return {"error": f"stdin line {number}: not UTF-8 ({exc.reason} at byte {exc.start})"}
+    except (ValueError, RecursionError) as exc:
+        return {"error": f"stdin line {number}: not valid JSON: {exc}"}
+    try:
+        compact_json(data).encode("utf-8")
+    except UnicodeEncodeError:  # a "\ud800" escape: valid JSON syntax, but no Unicode text (spec-notes P1)
+        return {"error": f"stdin line {number}: input: a string holds a lone surrogate, which is not text"}
+    except (ValueError, RecursionError):
+        pass  # NaN is refused above and depth is the suite's business: run_input answers for it
+    try:
+        output = run_input(suite, data)
+        compact_json(output)  # a result JSON cannot carry (an overflow to infinity) is out of the domain
+    except CaseError as exc:
+        return {"error": f"stdin line {number}: {exc}"}
+    except RecursionError:
+        return {"error": f"stdin line {number}: input: nested too deeply"}
+    except ValueError as exc:
+        if "JSON compliant" not in str(exc):
+            raise
+        return {"error": f"stdin line {number}: input: the result overflows ({exc})"}
+    return output
 
 
 def _number(value: object) -> bool:
