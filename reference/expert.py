@@ -31,7 +31,8 @@ TOP_K = 8
 SIMILAR = 0.6
 DISSIMILAR = 0.3
 RELEVANT_MEMO = 4096  # D_rel choices and vector lengths kept per index (a bound on memory, not on results)
-_INSTANCE = re.compile(r"\s*\(\d+(?:\.\d+)?\)")
+_INSTANCE = re.compile(r"\s*\(\d+(?:\.\d+)?\)", re.ASCII)  # ASCII white space and digits, as the grammar (L1, C3, V2)
+_WHITE = re.compile(r"\s+", re.ASCII)
 
 
 def action_key(action: str) -> str:
@@ -39,7 +40,7 @@ def action_key(action: str) -> str:
 
     Expert trajectories come from other scenes, so only classes and verbs can match.
     """
-    return " ".join(_INSTANCE.sub("", action).split())
+    return " ".join(part for part in _WHITE.split(_INSTANCE.sub("", action)) if part)
 
 
 def history_text(actions: Sequence[str]) -> str:

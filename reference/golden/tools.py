@@ -39,12 +39,6 @@ def answer_line(suite: Suite, raw: bytes, number: int) -> dict:
     except (ValueError, RecursionError) as exc:
         return {"error": f"stdin line {number}: not valid JSON: {exc}"}
     try:
-        compact_json(data).encode("utf-8")
-    except UnicodeEncodeError:  # a "\ud800" escape: valid JSON syntax, but no Unicode text (spec-notes P1)
-        return {"error": f"stdin line {number}: input: a string holds a lone surrogate, which is not text"}
-    except (ValueError, RecursionError):
-        pass  # NaN is refused above and depth is the suite's business: run_input answers for it
-    try:
         output = run_input(suite, data)
         compact_json(output)  # a result JSON cannot carry (an overflow to infinity) is out of the domain
     except CaseError as exc:

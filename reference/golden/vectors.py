@@ -93,10 +93,42 @@ def run_input(suite: Suite, data: object) -> dict:
     """The suite's expected output for one input; bad input raises CaseError."""
     if not isinstance(data, dict):
         raise CaseError(f"input: expected an object, got {type(data).__name__}")
+    _check_portable(data)
     try:
         return suite.run(data)
     except suite.input_errors as exc:
         raise CaseError(f"input: {exc}") from None
+
+
+LARGEST_DOUBLE = (2 - 2 ** -52) * 2 ** 1023
+
+
+def _check_portable(data: dict) -> None:
+    """Refuse what JSON's grammar allows but no port can read alike (docs/spec-notes.md V1): a string with a lone
+    surrogate escape (``"\\ud800"``: no Unicode text) and a number beyond the largest double (``1e400``, which
+    Python reads as infinity, or a 400-digit integer)."""
+    stack = [data]
+    while stack:  # iterative: the input may be nested as deep as the JSON parser allows
+        value = stack.pop()
+        if isinstance(value, dict):
+            for key in value:
+                _check_text(key)
+            stack.extend(value.values())
+        elif isinstance(value, list):
+            stack.extend(value)
+        elif isinstance(value, str):
+            _check_text(value)
+        elif isinstance(value, float) and not math.isfinite(value):
+            raise CaseError("input: a number too large for a double")
+        elif isinstance(value, int) and not isinstance(value, bool) and abs(value) > LARGEST_DOUBLE:
+            raise CaseError("input: a number too large for a double")
+
+
+def _check_text(text: str) -> None:
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:
+        raise CaseError("input: a string holds a lone surrogate, which is not text") from None
 
 
 def expected_output(suite: Suite, data: object) -> dict:
