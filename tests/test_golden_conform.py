@@ -74,7 +74,7 @@ def test_a_correct_port_holds_and_exits_0(toy):
 
 
 @pytest.mark.parametrize("mode, problem", [
-    ("crash", "crashed: exited with status 1 after 0 of 1 lines; stderr: ...segfault, more or less"),
+    ("crash", "crashed: exited with status 1; stderr: ...segfault, more or less"),
     ("hang", "hung: no answer within 1 s"),
     ("garbage", "invalid answer: not JSON"),
     ("not-utf8", "invalid answer: not UTF-8"),

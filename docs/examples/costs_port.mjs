@@ -44,7 +44,7 @@ function sim(u, v) {                               // cosine clipped to [0, 1]; 
 }
 
 // ---- texts of the cost terms (README "Cost terms"; spec-notes C3)
-const actionKey = (a) => a.replace(/[ \t]*\([0-9]+(?:\.[0-9]+)?\)/g, "").split(/[ \t\n\r\f\v]+/).filter((x) => x).join(" ");
+const actionKey = (a) => a.replace(/[ \t\n\r\f\v]*\([0-9]+(?:\.[0-9]+)?\)/g, "").split(/[ \t\n\r\f\v]+/).filter((x) => x).join(" ");
 const historyText = (actions) => actions.map(actionKey).join("; ");
 
 // ---- Eq. 1-9
@@ -77,7 +77,7 @@ function futureLength(t) {
 // ---- costs.score: D_rel, S and D_prog (spec-notes C1, C2, C5, C6)
 function score(d) {
   const cfg = d.config;
-  check(cfg && Number.isInteger(cfg.top_k) && cfg.top_k >= 1, "config.top_k >= 1");
+  check(cfg && isCount(cfg, "top_k") && cfg.top_k >= 1, "config.top_k >= 1");
   const T = num(cfg, "temperature", 0, Infinity, true), alpha = num(cfg, "alpha", 0, 1);
   check(d.embedding === "hashgram-v1", "embedding: hashgram-v1");
   const expert = d.expert;
@@ -88,7 +88,7 @@ function score(d) {
   }
   const history = texts(d.history, "history"), action = text(d.action, "action"), subtask = text(d.subtask, "subtask");
   const lengths = d.future_lengths;
-  check(Array.isArray(lengths) && lengths.every((n) => Number.isInteger(n) && n >= 0 && n <= 1e6), "future_lengths");
+  check(Array.isArray(lengths) && lengths.every((n, i) => isCount(lengths, i) && n >= 0 && n <= 1e6), "future_lengths");
   const goal = embed(subtask), start = embed(text(d.start_observation, "start_observation"));
   const ranked = expert.map((s, i) => {                                // mean of goal and start-state similarity
     const g = sim(goal, embed(s.subtask));
@@ -157,10 +157,32 @@ const run = {
   "embedding.hashgram-v1": (d) => ({ vectors: texts(d.texts, "texts").map(embed) }),
 }[process.argv[2]];
 if (!run) { console.error(`unknown suite ${process.argv[2]}`); process.exit(2); }
+// Counts must be written as integers: 0.0, -0.0 and 1e2 are numbers, not counts (porting.md "Numbers and JSON").
+// JSON.parse reads every number as a double, so the reviver notes, per holder, the keys whose number text has
+// a fraction or an exponent; it sees the text where JSON.parse passes it (node >= 21, or node 20 with
+// --harmony-json-parse-with-source), else such a count is taken by its value.
+const writtenAsFloat = new WeakMap();
+const isCount = (holder, key) => Number.isInteger(holder[key]) && !writtenAsFloat.get(holder)?.has(String(key));
+function reviver(key, value, context) {         // also: a lone surrogate escape is no text
+  for (const s of [key, value]) check(typeof s !== "string" || s.isWellFormed(), "a string holds a lone surrogate");
+  if (typeof value === "number" && /[.eE]/.test(context?.source ?? "")) {
+    if (!writtenAsFloat.has(this)) writtenAsFloat.set(this, new Set());
+    writtenAsFloat.get(this).add(key);
+  }
+  return value;
+}
+function parse(line) {                            // not JSON, or nested deeper than the stack: outside the domain
+  try {
+    return JSON.parse(line, reviver);
+  } catch (e) {
+    if (e instanceof SyntaxError || e instanceof RangeError) throw new DomainError(`not valid JSON: ${e.message}`);
+    throw e;
+  }
+}
 for await (const line of createInterface({ input: process.stdin })) {
   if (!line.trim()) continue;
   try {
-    const data = JSON.parse(line);
+    const data = parse(line);
     check(data !== null && typeof data === "object" && !Array.isArray(data), "input: an object");
     console.log(JSON.stringify(run(data)));
   } catch (e) {

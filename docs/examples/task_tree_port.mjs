@@ -11,6 +11,16 @@ const checkPlans = (plans) => {
   for (const plan of plans) for (const s of plan) check(typeof s === "string" && s.trim() !== "", "a subtask must be a non-empty string");
 };
 const type = (subtask) => subtask.split("(")[0].trim();
+const isObject = (x) => x !== null && typeof x === "object" && !Array.isArray(x);
+const fields = (data, names) => {              // exactly these fields, as the reference requires
+  check(isObject(data), "input: expected an object");
+  for (const name of names) check(name in data, `missing field ${name}`);
+  for (const name of Object.keys(data)) check(names.includes(name), `unexpected field ${name}`);
+};
+const text = (key, value) => {                 // JSON.parse reviver: a lone surrogate escape is no text
+  for (const s of [key, value]) check(typeof s !== "string" || s.isWellFormed(), "a string holds a lone surrogate");
+  return value;
+};
 
 function construct(plans) {                       // Alg. 1
   checkPlans(plans);
@@ -41,6 +51,8 @@ function trunk(plans) {                           // D9: siblings by plans throu
 }
 
 function withIds(tree, id = "", parent = null, out = []) {   // pre-order, ids on the input tree
+  check(isObject(tree) && Array.isArray(tree.children) && "subtask" in tree && Object.keys(tree).length === 2,
+        `tree ${id}: expected {"subtask", "children": [...]}`);
   check(parent !== null || tree.subtask === null, "the root must carry no subtask");
   check(parent === null || (typeof tree.subtask === "string" && tree.subtask.trim() !== ""), "a subtask must be a non-empty string");
   const copy = { subtask: tree.subtask, children: [], id, parent };
@@ -50,14 +62,21 @@ function withIds(tree, id = "", parent = null, out = []) {   // pre-order, ids o
 }
 const plain = (n) => ({ subtask: n.subtask, children: n.children.map(plain) });
 
-function expand({ tree, failure_prone_types, alternatives }) {     // Alg. 2
+function expand(data) {                           // Alg. 2
+  fields(data, ["tree", "failure_prone_types", "alternatives"]);
+  const { tree, failure_prone_types, alternatives } = data;
   const [root, nodes] = withIds(tree);
+  check(Array.isArray(failure_prone_types) && failure_prone_types.every((t) => typeof t === "string"),
+        "failure_prone_types: expected a list of strings");
+  check(isObject(alternatives), "alternatives: expected an object keyed by target id");
   const targets = nodes.filter((n) => n.subtask !== null && failure_prone_types.includes(type(n.subtask)));
   for (const id of Object.keys(alternatives)) check(targets.some((t) => t.id === id), `alternatives for non-target ${id}`);
   for (const target of targets) {
     const siblings = target.parent.children;
     let at = siblings.indexOf(target);
-    for (const plan of alternatives[target.id] ?? []) {
+    const offered = alternatives[target.id] ?? [];
+    checkPlans(offered);
+    for (const plan of offered) {
       if (plan.length === 0 || siblings.some((s) => s.subtask === plan[0])) continue;  // skipped duplicate
       const head = node(plan[0]);                                                     // ConstructBranch
       plan.slice(1).reduce((tail, s) => { const n = node(s); tail.children.push(n); return n; }, head);
@@ -68,8 +87,15 @@ function expand({ tree, failure_prone_types, alternatives }) {     // Alg. 2
   return { targets: targets.map((t) => t.id), tree: plain(root) };
 }
 
-function execute({ tree, outcomes }) {            // Alg. 3 in loop form (spec-notes D2)
-  const [root] = withIds(tree);
+function execute(data) {                          // Alg. 3 in loop form (spec-notes D2)
+  fields(data, ["tree", "outcomes"]);
+  const { tree, outcomes } = data;
+  const [root, nodes] = withIds(tree);
+  check(isObject(outcomes), "outcomes: expected an object keyed by node id");
+  for (const [id, ok] of Object.entries(outcomes)) {
+    check(id !== "" && nodes.some((n) => n.id === id), `outcomes[${id}]: no such node in the tree`);
+    check(typeof ok === "boolean", `outcomes[${id}]: expected true or false`);
+  }
   const visits = [];
   const nextBranch = (n) => {                     // the right sibling, else the parent's, and so on up
     for (; n.parent !== null; n = n.parent) {
@@ -90,8 +116,8 @@ function execute({ tree, outcomes }) {            // Alg. 3 in loop form (spec-n
 }
 
 const run = {
-  "task_tree.construct": ({ plans }) => ({ tree: construct(plans) }),
-  "task_tree.trunk": ({ plans }) => ({ tree: trunk(plans) }),
+  "task_tree.construct": (data) => { fields(data, ["plans"]); return { tree: construct(data.plans) }; },
+  "task_tree.trunk": (data) => { fields(data, ["plans"]); return { tree: trunk(data.plans) }; },
   "task_tree.expand": expand,
   "task_tree.execute": execute,
 }[process.argv[2]];
@@ -99,7 +125,14 @@ if (!run) { console.error(`unknown suite ${process.argv[2]}`); process.exit(2); 
 for await (const line of createInterface({ input: process.stdin })) {
   if (!line.trim()) continue;
   try {
-    console.log(JSON.stringify(run(JSON.parse(line))));
+    let data;
+    try {
+      data = JSON.parse(line, text);
+    } catch (e) {                                 // not JSON, or nested deeper than the stack: outside the domain
+      if (e instanceof SyntaxError || e instanceof RangeError) throw new DomainError(`not valid JSON: ${e.message}`);
+      throw e;
+    }
+    console.log(JSON.stringify(run(data)));
   } catch (e) {
     if (!(e instanceof DomainError)) throw e;
     console.log(JSON.stringify({ error: e.message }));

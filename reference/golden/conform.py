@@ -18,13 +18,13 @@ from dataclasses import dataclass, field
 
 from reference.golden import hostile as hostile_inputs
 from reference.golden import invariants as paper_invariants
-from reference.golden.port import Answer, parse_answer, run_port
+from reference.golden.port import Answer, Session, parse_answer, run_port
 from reference.golden.shrink import measure, shrink
 from reference.golden.tools import answer_line, generate, value_difference
 from reference.golden.vectors import DEFAULT_DIR, Suite, is_error
 
 SHOWN = 3  # findings per suite and kind that are shrunk and shown
-SHRINK_BUDGET = 400  # candidates tried per shrunk finding
+SHRINK_BUDGET = 1000  # candidates tried per shrunk finding
 PHASES = ("golden", "generated", "hostile")
 
 
@@ -98,15 +98,19 @@ def conform_suite(argv: list[str], suite: Suite, n: int, seed: int, hostile: boo
             for invariant, problem in paper_invariants.violations(suite.name, data, answer.value):
                 report.violated[invariant.name] = report.violated.get(invariant.name, 0) + 1
                 violations.append((line, answer, invariant, problem))
-    report.findings += _distinct(lambda d: _shrunk_disagreement(argv, suite, *d, timeout), disagreements)
-    report.findings += _distinct(lambda v: _shrunk_violation(argv, suite, *v, timeout), violations)
+    ask = _Asker(Session(argv, suite.name, timeout), suite)  # one for every shrinking: their candidates overlap
+    try:
+        report.findings += _distinct(lambda d: _shrunk_disagreement(ask, suite, *d), disagreements)
+        report.findings += _distinct(lambda v: _shrunk_violation(ask, suite, *v), violations)
+    finally:
+        ask.session.close()
     return report
 
 
 def _distinct(shrunk, failures: list) -> list[Finding]:
     """The first `SHOWN` findings whose shrunk inputs differ (many hostile lines shrink to one input)."""
     found, seen = [], set()
-    for failure in failures[:SHOWN * SHOWN]:
+    for failure in failures[:SHOWN + 2]:
         finding = shrunk(failure)
         key = finding.raw if finding.input is None else measure(finding.input)[1]
         if (finding.invariant, key) not in seen:
@@ -161,14 +165,24 @@ def _kind(reference: dict, answer: Answer, difference: str | None) -> str | None
     return "differs"
 
 
-def _through_port(argv: list[str], suite: Suite, candidates: list[object], timeout: float
-                  ) -> list[tuple[dict, Answer]]:
-    raws = [hostile_inputs.json_line(c) for c in candidates]
-    answers = run_port(argv, suite.name, raws, timeout).answers
-    return [(answer_line(suite, raw, 1), answer) for raw, answer in zip(raws, answers)]
+class _Asker:
+    """Candidates through the reference and the port (one running program), each distinct line asked once."""
+
+    def __init__(self, session: Session, suite: Suite) -> None:
+        self.session, self.suite = session, suite
+        self.known: dict[bytes, tuple[dict, Answer]] = {}
+
+    def __call__(self, candidates: list[object]) -> list[tuple[dict, Answer]]:
+        raws = [hostile_inputs.json_line(c) for c in candidates]
+        new = list(dict.fromkeys(raw for raw in raws if raw not in self.known))
+        if new:
+            answers = self.session.ask(new)
+            for raw, answer in zip(new, answers):
+                self.known[raw] = (answer_line(self.suite, raw, 1), answer)
+        return [self.known[raw] for raw in raws]
 
 
-def _shrunk_disagreement(argv, suite: Suite, line: Line, answer: Answer, difference: str, timeout: float) -> Finding:
+def _shrunk_disagreement(ask: _Asker, suite: Suite, line: Line, answer: Answer, difference: str) -> Finding:
     data, kind = _parsed(line.raw), _kind(line.reference, answer, difference)
     finding = Finding("disagreement", line.phase, line.name, difference, reference=line.reference,
                       port=answer.value if answer.problem is None else None)
@@ -177,13 +191,13 @@ def _shrunk_disagreement(argv, suite: Suite, line: Line, answer: Answer, differe
 
     def fails(candidates: list[object]) -> list[bool]:
         return [_kind(ref, got, _difference(suite, ref, got)) == kind
-                for ref, got in _through_port(argv, suite, candidates, timeout)]
+                for ref, got in ask(candidates)]
 
     if not fails([data])[0]:  # it failed only after the lines before it (a dropped line shifts the answers)
         finding.what += " (the input alone does not fail: the lines before it matter)"
         return _as_found(finding, line, data)
     small, finding.tried = shrink(data, fails, SHRINK_BUDGET)
-    (reference, got), = _through_port(argv, suite, [small], timeout)
+    (reference, got), = ask([small])
     finding.input, finding.reference = small, reference
     finding.port = got.value if got.problem is None else None
     finding.what = _difference(suite, reference, got) or difference
@@ -191,8 +205,7 @@ def _shrunk_disagreement(argv, suite: Suite, line: Line, answer: Answer, differe
     return finding
 
 
-def _shrunk_violation(argv, suite: Suite, line: Line, answer: Answer, invariant, problem: str,
-                      timeout: float) -> Finding:
+def _shrunk_violation(ask: _Asker, suite: Suite, line: Line, answer: Answer, invariant, problem: str) -> Finding:
     data = _parsed(line.raw)
     finding = Finding("invariant", line.phase, line.name, problem, reference=line.reference, port=answer.value,
                       invariant=invariant.name)
@@ -205,13 +218,13 @@ def _shrunk_violation(argv, suite: Suite, line: Line, answer: Answer, invariant,
 
     def fails(candidates: list[object]) -> list[bool]:
         return [isinstance(c, dict) and violated(ref, got, c) is not None
-                for c, (ref, got) in zip(candidates, _through_port(argv, suite, candidates, timeout))]
+                for c, (ref, got) in zip(candidates, ask(candidates))]
 
     if not fails([data])[0]:
         finding.what += " (the input alone does not break it: the lines before it matter)"
         return _as_found(finding, line, data)
     small, finding.tried = shrink(data, fails, SHRINK_BUDGET)
-    (reference, got), = _through_port(argv, suite, [small], timeout)
+    (reference, got), = ask([small])
     finding.input, finding.reference, finding.port = small, reference, got.value
     finding.what = violated(reference, got, small) or problem
     finding.sizes = (len(line.raw), measure(small)[0])

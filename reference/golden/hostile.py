@@ -8,7 +8,7 @@ spread from the smallest to the largest, ties by case name), so every line is de
   look-alikes the grammar does not accept (docs/porting.md, "The grammar of LLM text": no-break space,
   vertical tab, CR LF, U+2028, U+0085, a lone CR, full-width and Arabic-Indic digits, the long s and the
   Kelvin sign that Unicode case folding maps to ``s`` and ``k``), with a NUL, an astral character, and a
-  lone surrogate (valid JSON syntax, no Unicode text: out of every domain, spec-notes P1);
+  lone surrogate (valid JSON syntax, no Unicode text: out of every domain, spec-notes V1);
 - each of the first `LEAVES` number leaves replaced by huge and odd numbers (``1e400``, a 400-digit
   integer, ``-1``, ``1e-400``, ``-0.0``, the largest double, ``true``);
 - once per suite: the first string leaf of the first base grown past 1 MB (a long line), the first list

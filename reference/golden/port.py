@@ -85,17 +85,23 @@ def _quote(data: bytes, limit: int = 80) -> str:
     return repr(text if len(text) <= limit else text[:limit] + "...")
 
 
+def _start(argv: list[str], suite: str, stderr) -> subprocess.Popen:
+    env = dict(os.environ, **{SUITE_VARIABLE: suite})
+    try:
+        proc = subprocess.Popen([*argv, suite], stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=stderr,
+                                env=env, start_new_session=True)  # its own group: a hang is killed whole
+    except OSError as exc:
+        raise PortError(f"cannot start the port {argv[0]!r}: {exc.strerror or exc}") from None
+    os.set_blocking(proc.stdout.fileno(), False)
+    return proc
+
+
 def _one_process(argv: list[str], suite: str, lines: list[bytes], timeout: float
                  ) -> tuple[list[Answer], str | None, list[str]]:
     """One start of the program: the answers it gave, the problem that ended it early (None if none), notes."""
-    env = dict(os.environ, **{SUITE_VARIABLE: suite})
     with tempfile.TemporaryFile() as stderr:
-        try:
-            proc = subprocess.Popen([*argv, suite], stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=stderr,
-                                    env=env, start_new_session=True)  # its own group: a hang is killed whole
-        except OSError as exc:
-            raise PortError(f"cannot start the port {argv[0]!r}: {exc.strerror or exc}") from None
-        writer = threading.Thread(target=_feed, args=(proc.stdin, lines), daemon=True)
+        proc = _start(argv, suite, stderr)
+        writer = threading.Thread(target=_feed, args=(proc.stdin, lines, True), daemon=True)
         writer.start()
         try:
             answers, problem, notes = _converse(proc, len(lines), timeout)
@@ -108,42 +114,56 @@ def _one_process(argv: list[str], suite: str, lines: list[bytes], timeout: float
     return answers, problem, notes
 
 
+class _Reader:
+    """The port's stdout, split into answer lines (blank ones skipped) as they arrive."""
+
+    def __init__(self, proc: subprocess.Popen) -> None:
+        self.fd, self.pending = proc.stdout.fileno(), b""
+
+    def read(self, wanted: int, timeout: float) -> tuple[list[Answer], str | None]:
+        """Up to ``wanted`` answers; the second value says why fewer came: "hung", "eof" or "too long"."""
+        answers: list[Answer] = []
+        with selectors.DefaultSelector() as selector:
+            selector.register(self.fd, selectors.EVENT_READ)
+            deadline = time.monotonic() + timeout
+            while len(answers) < wanted:
+                if b"\n" in self.pending:
+                    line, self.pending = self.pending.split(b"\n", 1)
+                    if line.strip():
+                        answers.append(parse_answer(line))
+                        deadline = time.monotonic() + timeout
+                    continue
+                if len(self.pending) > MAX_ANSWER_BYTES:
+                    return answers, "too long"
+                left = deadline - time.monotonic()
+                if left <= 0 or not selector.select(left):
+                    return answers, "hung"
+                chunk = os.read(self.fd, 1 << 16)
+                if not chunk:
+                    if self.pending.strip() and len(answers) < wanted:  # a last line without its line end counts
+                        answers.append(parse_answer(self.pending))
+                        self.pending = b""
+                        continue
+                    return answers, "eof"
+                self.pending += chunk
+        return answers, None
+
+
 def _converse(proc: subprocess.Popen, expected: int, timeout: float) -> tuple[list[Answer], str | None, list[str]]:
-    answers: list[Answer] = []
-    pending, extra = b"", 0
-    out = proc.stdout.fileno()
-    os.set_blocking(out, False)
-    with selectors.DefaultSelector() as selector:
-        selector.register(out, selectors.EVENT_READ)
-        deadline = time.monotonic() + timeout
-        while True:
-            left = deadline - time.monotonic()
-            if left <= 0 or not selector.select(left):
-                if len(answers) < expected:
-                    return answers, f"hung: no answer within {timeout:g} s (killed)", []
-                return answers, None, ["did not exit within the timeout after its last answer (killed)"]
-            chunk = os.read(out, 1 << 16)
-            if not chunk:
-                break
-            pending += chunk
-            *complete, pending = pending.split(b"\n")
-            for line in complete:
-                if not line.strip():
-                    continue
-                if len(answers) == expected:
-                    extra += 1
-                    continue
-                answers.append(parse_answer(line))
-                deadline = time.monotonic() + timeout
-            if len(pending) > MAX_ANSWER_BYTES:
-                return answers, f"invalid answer: a line longer than {MAX_ANSWER_BYTES >> 20} MiB (killed)", []
-    if pending.strip():  # a last line without its line end still counts
-        if len(answers) < expected:
-            answers.append(parse_answer(pending))
-        else:
-            extra += 1
-    status = _wait(proc, timeout)
+    reader = _Reader(proc)
+    answers, stop = reader.read(expected, timeout)
+    if stop == "hung":
+        return answers, f"hung: no answer within {timeout:g} s (killed)", []
+    if stop == "too long":
+        return answers, f"invalid answer: a line longer than {MAX_ANSWER_BYTES >> 20} MiB (killed)", []
+    extra = 0
+    while stop is None:  # all answered: anything more before the end of its output is extra
+        more, stop = reader.read(1, timeout)
+        extra += len(more)
     notes = [f"printed {extra} more answer lines than it was given inputs"] if extra else []
+    if stop == "hung":
+        return answers, None, notes + ["did not exit within the timeout after its last answer (killed)"]
+    status = _wait(proc, timeout)
     if len(answers) < expected:
         how = "crashed" if status != 0 else "answered too few lines"
         return answers, f"{how}: exited with status {status} after {len(answers)} of {expected} lines", notes
@@ -152,17 +172,72 @@ def _converse(proc: subprocess.Popen, expected: int, timeout: float) -> tuple[li
     return answers, None, notes
 
 
-def _feed(stdin, lines: list[bytes]) -> None:
-    """Write every input line, then close stdin; a program that stops reading (or exits) ends the feed."""
+class Session:
+    """One start of the port answering batch after batch, for shrinking's many small batches.
+
+    A crash or a hang is that line's problem, and the next batch starts the program again. A program that
+    answers nothing before its input ends (it buffers its output) is asked with one start per batch
+    (`run_port`) from then on."""
+
+    def __init__(self, argv: list[str], suite: str, timeout: float) -> None:
+        self.argv, self.suite, self.timeout = argv, suite, timeout
+        self.proc: subprocess.Popen | None = None
+        self.streams, self.answered = True, 0
+
+    def ask(self, lines: list[bytes]) -> list[Answer]:
+        answers: list[Answer] = []
+        while len(answers) < len(lines):
+            rest = lines[len(answers):]
+            if not self.streams:
+                return answers + run_port(self.argv, self.suite, rest, self.timeout).answers
+            if self.proc is None:
+                self.stderr = tempfile.TemporaryFile()
+                self.proc, self.answered = _start(self.argv, self.suite, self.stderr), 0
+                self.reader = _Reader(self.proc)
+            writer = threading.Thread(target=_feed, args=(self.proc.stdin, rest, False), daemon=True)
+            writer.start()
+            got, stop = self.reader.read(len(rest), self.timeout)
+            answers += got
+            self.answered += len(got)
+            if stop is not None:
+                fresh, problem = self.answered == 0, self._problem(stop)
+                self.close()
+                writer.join()
+                if stop == "hung" and fresh:
+                    self.streams = False
+                    continue
+                answers.append(Answer(problem=problem))
+            writer.join()
+        return answers
+
+    def _problem(self, stop: str) -> str:
+        if stop == "hung":
+            return f"hung: no answer within {self.timeout:g} s (killed)"
+        if stop == "too long":
+            return f"invalid answer: a line longer than {MAX_ANSWER_BYTES >> 20} MiB (killed)"
+        status = _wait(self.proc, self.timeout)
+        return f"{'crashed' if status != 0 else 'answered too few lines'}: exited with status {status}" \
+               + _stderr_tail(self.stderr)
+
+    def close(self) -> None:
+        if self.proc is not None:
+            _kill(self.proc)
+            self.stderr.close()
+            self.proc = None
+
+
+def _feed(stdin, lines: list[bytes], last: bool) -> None:
+    """Write the input lines, then close stdin if they are the ``last``; a program that stops reading ends the feed."""
     try:
         for line in lines:
             stdin.write(line + b"\n")
-    except OSError:
-        pass
-    finally:
+        stdin.flush()
+    except (OSError, ValueError):
+        last = True
+    if last:
         try:
             stdin.close()
-        except OSError:
+        except (OSError, ValueError):
             pass
 
 

@@ -3,7 +3,7 @@
 `shrink(value, fails)` repeatedly replaces the value by the first of its one-step simplifications (`simpler`,
 biggest cuts first: a key dropped, a run of list items removed in halves, quarters, ... down to one item as
 ddmin does, then each part simplified in place) that still fails, until none does or the budget of tried
-candidates is spent. ``fails`` takes a batch of candidates and says which still fail, so the caller can run
+candidates is spent (resuming where the last success was, ddmin's usual saving). ``fails`` takes a batch of candidates and says which still fail, so the caller can run
 a whole batch through one start of a port. A candidate is tried only if it is smaller by `measure` (the
 length of its compact JSON, then the text itself), which no cycle of simplifications can undo: shrinking ends.
 
@@ -13,10 +13,11 @@ answers give the same result.
 
 from __future__ import annotations
 
+import itertools
 import json
 from collections.abc import Callable, Iterator
 
-BATCH = 64
+BATCH = 200  # candidates per call of ``fails``: for a port, per start of its program
 
 
 def measure(value: object) -> tuple[int, str]:
@@ -25,21 +26,32 @@ def measure(value: object) -> tuple[int, str]:
 
 
 def shrink(value: object, fails: Callable[[list[object]], list[bool]], budget: int) -> tuple[object, int]:
-    """The smallest failing value found and how many candidates were tried (at most ``budget``)."""
-    tried = 0
+    """The smallest failing value found and how many candidates were tried (at most ``budget``).
+
+    After a success the next round resumes at the same place in the new value's candidates (the ones before
+    it were tried on a value much like it); only a round that finds nothing from there starts again at the
+    beginning, so the result is a local minimum unless the budget ran out."""
+    tried, start = 0, 0
     while tried < budget:
-        found = None
-        for batch in _batches(_smaller(value), BATCH):
+        found, position = None, start
+        for batch in _batches(itertools.islice(_smaller(value), start, None), BATCH):
             batch = batch[:budget - tried]
             if not batch:
                 break
-            tried += len(batch)
-            found = next((c for c, failed in zip(batch, fails(batch)) if failed), None)
-            if found is not None or tried >= budget:
+            hit = next((i for i, failed in enumerate(fails(batch)) if failed), None)
+            if hit is not None:  # the ones after it were asked ahead, in the same start of the port: not tried
+                found, position, tried = batch[hit], position + hit, tried + hit + 1
                 break
-        if found is None:
+            tried += len(batch)
+            position += len(batch)
+            if tried >= budget:
+                break
+        if found is not None:
+            value, start = found, position
+        elif start > 0:
+            start = 0
+        else:
             break
-        value = found
     return value, tried
 
 
