@@ -3,6 +3,7 @@ shrinker finds small inputs; the invariants hold on the reference's own answers 
 
 import json
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -15,7 +16,7 @@ from reference import golden
 from reference.golden import invariants, shrink
 from reference.golden.conform import conform_suite
 from reference.golden.port import run_port
-from reference.golden.tools import generate
+from reference.golden.tools import answer_line, generate
 
 ROOT = Path(__file__).resolve().parent.parent
 SUITES = golden.all_suites()
@@ -47,6 +48,30 @@ if mode == "extra":
 if mode == "exit-1":
     sys.exit(1)
 '''
+
+
+def sleeper() -> str:
+    """A `sleep` argument no other process has, to find the port's child by (a pid may be reused at once)."""
+    return f"60.{os.getpid()}{time.monotonic_ns() % 10**6:06d}"
+
+
+def running(argument: str) -> bool:
+    for cmdline in Path("/proc").glob("[0-9]*/cmdline"):
+        try:
+            argv = cmdline.read_bytes().split(b"\0")[:2]
+            if argv == [b"sleep", argument.encode()] and alive(int(cmdline.parent.name)):
+                return True
+        except OSError:
+            continue
+    return False
+
+
+def wait_gone(argument: str, seconds: float = 10) -> bool:
+    """True once the `sleep argument` process has ended (SIGKILL is delivered, not waited for)."""
+    deadline = time.monotonic() + seconds
+    while running(argument) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    return not running(argument)
 
 
 def lhref(*args, env=None):
@@ -101,16 +126,11 @@ def test_output_after_the_last_answer_and_a_failing_exit_are_failures(toy, mode,
 
 
 def test_a_hung_port_is_killed_with_its_children(tmp_path):
-    marker = tmp_path / "child.pid"
-    script = tmp_path / "hang.sh"
-    script.write_text(f"#!/bin/sh\nsleep 60 &\necho $! > {marker}\nwait\n")
+    script, argument = tmp_path / "hang.sh", sleeper()
+    script.write_text(f"#!/bin/sh\nsleep {argument} &\nwait\n")
     script.chmod(0o755)
     run = run_port([str(script)], "costs.f", [b"{}"], 2.0)
-    assert run.answers[0].problem.startswith("hung")
-    pid, deadline = int(marker.read_text()), time.monotonic() + 10
-    while alive(pid) and time.monotonic() < deadline:  # SIGKILL is delivered, not waited for: it is not our child
-        time.sleep(0.05)
-    assert not alive(pid)
+    assert run.answers[0].problem.startswith("hung") and wait_gone(argument)
 
 
 def test_a_crash_does_not_hide_the_lines_after_it(toy, monkeypatch):
@@ -164,7 +184,8 @@ def test_shrinking_stops_at_its_budget_with_a_failing_value():
 def test_the_invariants_hold_on_the_references_own_answers(name):
     suite, checked = SUITES[name], 0
     cases = [json.loads(p.read_text(encoding="utf-8")) for p in sorted((golden.DEFAULT_DIR / name).glob("*.json"))]
-    inputs = [c["input"] for c in cases] + list(generate(suite, 0 if name in ("astar.search", "tta.episode") else 40, 3))
+    recorded = name in ("astar.search", "tta.episode")  # a generated input records a whole run: slow
+    inputs = [c["input"] for c in cases] + list(generate(suite, 0 if recorded else 40, 3))
     for data in inputs:
         answer = golden.expected_output(suite, data)
         if not golden.is_error(answer):
@@ -216,3 +237,45 @@ def test_golden_run_refuses_a_lone_surrogate_instead_of_crashing():
                           input=b'{"text": "\\ud800 DONE"}\n{"text": "\\ud83d\\ude00 DONE"}\n', capture_output=True)
     first, second = (json.loads(line) for line in proc.stdout.splitlines())
     assert proc.returncode == 0 and golden.is_error(first) and second == {"length": None, "rejected": ["😀 DONE"]}
+
+
+@pytest.mark.parametrize("sig, status, said", [(signal.SIGINT, 130, "lhref: interrupted"),
+                                               (signal.SIGTERM, 143, "lhref: terminated")])
+def test_an_interrupted_conform_leaves_no_port_running(tmp_path, sig, status, said):
+    marker, script, argument = tmp_path / "started", tmp_path / "slow.sh", sleeper()
+    script.write_text(f"#!/bin/sh\ntouch {marker}\nexec sleep {argument}\n")
+    script.chmod(0o755)
+    proc = subprocess.Popen([sys.executable, "-m", "reference", "golden", "conform", "--port", str(script),
+                             "--suites", "costs.f", "--n", "0", "--timeout", "60"], cwd=ROOT,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 30
+    while not (marker.exists() and running(argument)) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert running(argument)
+    proc.send_signal(sig)
+    out, err = proc.communicate(timeout=30)
+    assert (proc.returncode, err.strip(), out) == (status, said, "")
+    assert wait_gone(argument)
+
+
+def _smallest_input(name, needs=None):
+    paths = sorted((golden.DEFAULT_DIR / name).glob("*.json"), key=lambda p: (p.stat().st_size, p.name))
+    return next(d["input"] for d in (json.loads(p.read_text(encoding="utf-8")) for p in paths)
+                if not golden.is_error(d["expected"]) and (needs is None or needs in d["input"]))
+
+
+@pytest.mark.parametrize("name, path, value", [
+    ("astar.search", ("world",), None), ("astar.search", ("subtask",), 0),
+    ("astar.search", ("config", "costs", "top_k"), -1), ("astar.search", ("config", "costs", "temperature"), -1),
+    ("tta.episode", ("world",), []), ("baselines.cot", ("world",), "x"),
+    ("dahlia.prompt", ("ctxt",), None), ("dahlia.episode", ("instruction",), 5),
+])
+def test_golden_run_answers_the_hostile_fields_that_crashed_it_with_an_error(name, path, value):
+    """Found by `conform --hostile` against `golden run` itself: each raised past the suite's domain errors."""
+    data = _smallest_input(name, path[0])
+    target = data
+    for key in path[:-1]:
+        target = target[key]
+    target[path[-1]] = value
+    answer = answer_line(SUITES[name], json.dumps(data).encode(), 1)
+    assert golden.is_error(answer), answer

@@ -178,7 +178,8 @@ def _conform(args) -> int:
         raise CommandError("--port: the command is empty")
     if args.n < 0:
         raise CommandError(f"--n must be >= 0, got {args.n}")
-    names = list(golden.all_suites()) if args.suites is None else [s.strip() for s in args.suites.split(",")]
+    names = list(golden.all_suites()) if args.suites is None else \
+        list(dict.fromkeys(s.strip() for s in args.suites.split(",")))  # each suite once, in the order given
     suites = [_suite(name) for name in names]
     progress = (lambda name: print(f"conform: {name} ...", file=sys.stderr, flush=True)) if sys.stderr.isatty() \
         else None

@@ -137,7 +137,10 @@ def _lines(suite: Suite, n: int, seed: int, hostile: bool) -> list[Line]:
 def _difference(suite: Suite, reference: dict, answer: Answer) -> str | None:
     if answer.problem is not None:
         return answer.problem
-    return value_difference(reference, answer.value, suite.tolerance)
+    try:
+        return value_difference(reference, answer.value, suite.tolerance)
+    except RecursionError:
+        return "the answer is nested too deeply to compare"
 
 
 def _result(value: object) -> bool:

@@ -1,7 +1,8 @@
 """Hostile inputs of a suite: the lines a careless port gets wrong, answered by the reference like any other.
 
-`hostile_inputs(suite, bases)` derives them from a few of the suite's golden inputs (`BASES` in its domain,
-spread from the smallest to the largest, ties by case name), so every line is deterministic and near a real input. Per base:
+`hostile_inputs(bases)` derives them from a few of the suite's golden inputs (`choose_bases`: `BASES` in its
+domain, spread from the smallest to the largest, ties by case name), so every line is deterministic and near a
+real input. Per base:
 
 - every top-level field missing, and replaced by a value of each other JSON type (out-of-domain fields);
 - each of the first `LEAVES` string leaves with its white space, line ends, digits and letters swapped for
@@ -113,7 +114,8 @@ def _once(case: str, data: dict, strings: list[tuple]) -> list[HostileInput]:
     lists = [path for path, leaf in _leaves(data, lists=True) if isinstance(leaf, list)]
     if lists:
         deep = "[" * DEEP + "]" * DEEP
-        found.append(HostileInput(f"{case}:{_name(lists[0])}:nested-{DEEP}-deep", json_line(_put(data, lists[0], _HOLE), deep)))
+        found.append(HostileInput(f"{case}:{_name(lists[0])}:nested-{DEEP}-deep",
+                                  json_line(_put(data, lists[0], _HOLE), deep)))
     return found
 
 

@@ -39,7 +39,8 @@ def violations(suite: str, data: dict, answer: dict) -> list[tuple[Invariant, st
     for invariant in for_suite(suite):
         try:
             problem = invariant.check(suite, data, answer)
-        except (Unreadable, TaskTreeError, KeyError, TypeError, AttributeError, ValueError, IndexError) as exc:
+        except (Unreadable, TaskTreeError, KeyError, TypeError, AttributeError, ValueError, IndexError,
+                RecursionError) as exc:
             problem = f"the answer cannot be read for this property ({type(exc).__name__}: {exc})"
         if problem is not None:
             found.append((invariant, problem))

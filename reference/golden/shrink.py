@@ -3,9 +3,10 @@
 `shrink(value, fails)` repeatedly replaces the value by the first of its one-step simplifications (`simpler`,
 biggest cuts first: a key dropped, a run of list items removed in halves, quarters, ... down to one item as
 ddmin does, then each part simplified in place) that still fails, until none does or the budget of tried
-candidates is spent (resuming where the last success was, ddmin's usual saving). ``fails`` takes a batch of candidates and says which still fail, so the caller can run
-a whole batch through one start of a port. A candidate is tried only if it is smaller by `measure` (the
-length of its compact JSON, then the text itself), which no cycle of simplifications can undo: shrinking ends.
+candidates is spent (resuming where the last success was, ddmin's usual saving). ``fails`` takes a batch of
+candidates and says which still fail, so the caller can ask a port a whole batch at once. A candidate is tried
+only if it is smaller by `measure` (the length of its compact JSON, then the text itself), which no cycle of
+simplifications can undo: shrinking ends.
 
 The run needs no hypothesis (a test-only dependency) and repeats exactly: the same value and the same
 answers give the same result.

@@ -68,6 +68,8 @@ class TranscriptWorld:
     """Answers from a world transcript; states are the transcript's numbers."""
 
     def __init__(self, transcript: dict) -> None:
+        if not isinstance(transcript, dict):
+            raise TranscriptError(f"world: expected an object, got {type(transcript).__name__}")
         for key in ("observations", "attempts", "done", "goal"):
             if not isinstance(transcript.get(key), dict):
                 raise TranscriptError(f"world.{key}: expected an object")

@@ -98,5 +98,5 @@ def generator(method: str):
     return generate
 
 
-ERRORS = (TranscriptError, LLMError, KeyError, TypeError)
+ERRORS = (TranscriptError, LLMError, KeyError, TypeError, ValueError)  # ValueError: a count below 1 in the config
 SUITES = [Suite(f"baselines.{m}", runner(m), cases(m), ERRORS, TOLERANCE, generate=generator(m)) for m in METHODS]

@@ -335,7 +335,7 @@ def generate_episode(rng) -> dict:
     return _record(task, rng.randint(0, 4), dahlia.VARIANTS[rng.choice(sorted(dahlia.VARIANTS))], ScriptedTabletopLLM())
 
 
-ERRORS = (DahliaInputError, KeyError, TypeError, ValueError)
+ERRORS = (DahliaInputError, KeyError, TypeError, ValueError, AttributeError)  # AttributeError: a non-text read as text
 SUITES = [
     Suite("dahlia.prompt", run_prompt, prompt_cases, ERRORS, generate=generate_prompt),
     Suite("sandbox.verdict", run_verdict, verdict_cases, ERRORS, generate=generate_verdict),

@@ -32,9 +32,28 @@ def _index(data: dict) -> ExpertIndex:
         segments = [ExpertSegment(s["goal"], s["subtask"], tuple(s["actions"]), tuple(s["observations"]))
                     for s in data["expert"]]
         cost = data["config"]["costs"]
+        _check_costs(cost)
         return ExpertIndex(segments, EMBEDDERS[name](), cost["top_k"], cost["temperature"], cost["alpha"])
     except (KeyError, TypeError) as exc:
         raise TranscriptError(f"expert or config.costs: malformed ({exc})") from None
+
+
+def _check_costs(cost: dict) -> None:
+    """config.costs in the domain of costs.score: checked here, before a bad value fails deep in a search."""
+    def number(x) -> bool:
+        return type(x) in (int, float)  # not a bool
+    if not (type(cost["top_k"]) is int and cost["top_k"] >= 1):
+        raise TranscriptError(f"config.costs.top_k: expected an integer >= 1, got {cost['top_k']!r}")
+    if not (number(cost["temperature"]) and cost["temperature"] > 0):
+        raise TranscriptError(f"config.costs.temperature: expected a number > 0, got {cost['temperature']!r}")
+    if not (number(cost["alpha"]) and 0 <= cost["alpha"] <= 1):
+        raise TranscriptError(f"config.costs.alpha: expected a number in [0, 1], got {cost['alpha']!r}")
+
+
+def _texts(data: dict, *names: str) -> None:
+    for name in names:
+        if not isinstance(data[name], str):
+            raise TranscriptError(f"{name}: expected a string, got {type(data[name]).__name__}")
 
 
 def _search_config(config: dict) -> SearchConfig:
@@ -45,6 +64,7 @@ def _search_config(config: dict) -> SearchConfig:
 
 
 def run_astar(data: dict) -> dict:
+    _texts(data, "goal", "subtask")
     result = astar_search(TranscriptWorld(data["world"]), transcript_llm(data["llm"]), _index(data), data["goal"],
                           data["subtask"], 0, data["seed"], _search_config(data["config"]))
     return {"success": result.success, "actions": result.actions, "reason": result.reason, "tried": result.tried,
@@ -53,6 +73,7 @@ def run_astar(data: dict) -> dict:
 
 
 def run_episode(data: dict) -> dict:
+    _texts(data, "goal")
     try:
         config = TTAConfig(tuple(data["config"]["styles"]), data["config"]["plan_temperature"],
                            data["config"]["alternatives"], tuple(data["config"]["failure_prone"]),
