@@ -14,7 +14,7 @@ import pytest
 from real_llm import alive
 from reference import golden
 from reference.golden import invariants, shrink
-from reference.golden.conform import conform_suite
+from reference.golden.conform import conform_suite, render
 from reference.golden.port import run_port
 from reference.golden.tools import answer_line, generate
 
@@ -116,6 +116,11 @@ def test_a_port_that_misbehaves_on_one_line_fails_on_that_line_only(toy, mode, p
     if mode == "wrong":  # shrunk through the port, and still the same failure
         finding, = report.findings
         assert finding.input == {"g": 0, "h": 0.45} and finding.sizes == (18, 16) and "expected 0.45" in finding.what
+        text = render("port", [report]).splitlines()
+        assert text[2].split() == ["costs.f", "2/3", "0/0", "-", "2/2", "FAIL"]
+        assert "  disagreement (golden sum): .value: expected 0.45, got 0.450001" in text
+        assert any(line.startswith("    input, shrunk from 18 to 16 bytes") for line in text)
+        assert text[-1] == "conform: 1 of 1 suites fail: costs.f"
 
 
 @pytest.mark.parametrize("mode, note", [("extra", "more answer lines"), ("exit-1", "exited with status 1")])
