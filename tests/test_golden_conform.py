@@ -284,3 +284,18 @@ def test_golden_run_answers_the_hostile_fields_that_crashed_it_with_an_error(nam
     target[path[-1]] = value
     answer = answer_line(SUITES[name], json.dumps(data).encode(), 1)
     assert golden.is_error(answer), answer
+
+
+def test_the_hostile_inputs_are_deterministic_distinct_and_cover_every_documented_variant():
+    from reference.golden import hostile
+    paths = sorted((golden.DEFAULT_DIR / "costs.score").glob("*.json"))
+    cases = [json.loads(p.read_text(encoding="utf-8")) for p in paths]
+    bases = hostile.choose_bases([(c["case"], c["input"], c["expected"]) for c in cases])
+    first = hostile.hostile_inputs(bases)
+    assert first == hostile.hostile_inputs(bases) and len(bases) == hostile.BASES
+    assert len({item.line for item in first}) == len(first)
+    variants = {item.name.rsplit(":", 1)[1] for item in first}
+    documented = {name for name, _ in hostile.STRING_VARIANTS + hostile.NUMBER_VARIANTS + hostile.TYPE_VARIANTS}
+    assert documented | {"missing", "long-line", f"nested-{hostile.DEEP}-deep"} <= variants
+    assert {f"no-input:{name}" for name, _ in hostile.NO_INPUT} <= {item.name for item in first}
+    assert max(len(item.line) for item in first) > hostile.LONG_LINE

@@ -9,7 +9,8 @@ real input. Per base:
   look-alikes the grammar does not accept (docs/porting.md, "The grammar of LLM text": no-break space,
   vertical tab, CR LF, U+2028, U+0085, a lone CR, full-width and Arabic-Indic digits, the long s and the
   Kelvin sign that Unicode case folding maps to ``s`` and ``k``), with a NUL, an astral character, and a
-  lone surrogate (valid JSON syntax, no Unicode text: out of every domain, spec-notes V1);
+  lone surrogate (valid JSON syntax, no Unicode text: out of every domain, spec-notes V1); a text with no line
+  end gets the line end between two copies of itself, and a variant that changes nothing is left out;
 - each of the first `LEAVES` number leaves replaced by huge and odd numbers (``1e400``, a 400-digit
   integer, ``-1``, ``1e-400``, ``-0.0``, the largest double, ``true``);
 - once per suite: the first string leaf of the first base grown past 1 MB (a long line), the first list
@@ -30,13 +31,18 @@ LEAVES = 6
 LONG_LINE = 1 << 20
 DEEP = 10_000
 
+def _line_end(end: str):
+    """Every line end of a text replaced by ``end``; a text with none gets one, between two copies of itself."""
+    return lambda s: s.replace("\n", end) if "\n" in s else f"{s}{end}{s}"
+
+
 STRING_VARIANTS = (
     ("no-break-space", lambda s: s.replace(" ", "\u00a0")),
     ("vertical-tab", lambda s: s.replace(" ", "\x0b")),
-    ("crlf", lambda s: s.replace("\n", "\r\n") if "\n" in s else s + "\r\n"),
-    ("line-separator", lambda s: s.replace("\n", "\u2028")),
-    ("next-line", lambda s: s.replace("\n", "\x85")),
-    ("lone-cr", lambda s: s.replace("\n", "\r")),
+    ("crlf", _line_end("\r\n")),
+    ("line-separator", _line_end("\u2028")),
+    ("next-line", _line_end("\x85")),
+    ("lone-cr", _line_end("\r")),
     ("fullwidth-digits", lambda s: s.translate({ord("0") + d: 0xFF10 + d for d in range(10)})),
     ("arabic-indic-digits", lambda s: s.translate({ord("0") + d: 0x0660 + d for d in range(10)})),
     ("unicode-case-folding", lambda s: s.replace("s", "\u017f").replace("k", "\u212a")),
@@ -70,7 +76,7 @@ def hostile_inputs(bases: list[tuple[str, dict]]) -> list[HostileInput]:
         for path in strings:
             leaf = _get(data, path)
             found += [HostileInput(f"{case}:{_name(path)}:{variant}", json_line(_put(data, path, change(leaf))))
-                      for variant, change in STRING_VARIANTS]
+                      for variant, change in STRING_VARIANTS if change(leaf) != leaf]  # "" has no digits to swap
         numbers = [path for path, leaf in _leaves(data) if _is_number(leaf)][:LEAVES]
         for path in numbers:
             found += [HostileInput(f"{case}:{_name(path)}:{variant}", json_line(_put(data, path, _HOLE), raw))
