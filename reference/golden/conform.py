@@ -108,7 +108,8 @@ def conform_suite(argv: list[str], suite: Suite, n: int, seed: int, hostile: boo
 
 
 def _distinct(shrunk, failures: list) -> list[Finding]:
-    """The first `SHOWN` findings whose shrunk inputs differ (many hostile lines shrink to one input)."""
+    """Up to `SHOWN` findings with different shrunk inputs, from the first `SHOWN` + 2 failures (many hostile
+    lines shrink to one input; each shrinking costs up to `SHRINK_BUDGET` candidates)."""
     found, seen = [], set()
     for failure in failures[:SHOWN + 2]:
         finding = shrunk(failure)
