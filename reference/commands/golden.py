@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import argparse
 import json
 import shlex
 import sys
@@ -13,7 +12,7 @@ from reference.commands import CommandError
 from reference.golden import conform as golden_conform
 from reference.golden import tools as golden_tools
 from reference.golden.port import SUITE_VARIABLE, PortError
-from reference.harness import files
+from reference.harness import files, progress
 
 
 def register(sub) -> None:
@@ -78,7 +77,7 @@ def register(sub) -> None:
     conform.add_argument("--n", type=files.int_arg, default=100, help="generated inputs per suite (default 100)")
     conform.add_argument("--seed", type=files.seed_arg, default=0, help="seed of the generated inputs (default 0)")
     conform.add_argument("--hostile", action="store_true", help="also send the documented hostile inputs")
-    conform.add_argument("--timeout", type=_seconds, default=10.0, metavar="SECONDS",
+    conform.add_argument("--timeout", type=files.seconds_arg, default=10.0, metavar="SECONDS",
                          help="the longest wait for one answer line (default 10)")
     conform.add_argument("--json", action="store_true", help="print the report as one JSON object")
     conform.set_defaults(handler=_conform)
@@ -161,16 +160,6 @@ def _compare(args) -> int:
     return 1 if result.differences else 0
 
 
-def _seconds(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
-    if not 0 < value <= 86400:
-        raise argparse.ArgumentTypeError(f"expected seconds in (0, 86400], got {text!r}")
-    return value
-
-
 def _conform(args) -> int:
     try:
         argv = shlex.split(args.port)
@@ -183,10 +172,9 @@ def _conform(args) -> int:
     names = list(golden.all_suites()) if args.suites is None else \
         list(dict.fromkeys(s.strip() for s in args.suites.split(",")))  # each suite once, in the order given
     suites = [_suite(name) for name in names]
-    progress = (lambda name: print(f"conform: {name} ...", file=sys.stderr, flush=True)) if sys.stderr.isatty() \
-        else None
-    try:
-        reports = golden_conform.conform(argv, suites, args.n, args.seed, args.hostile, args.timeout, progress)
+    try:  # the suite being checked, on a terminal or with --progress
+        reports = golden_conform.conform(argv, suites, args.n, args.seed, args.hostile, args.timeout,
+                                         lambda name: progress.line(f"conform: {name} ..."))
     except PortError as exc:
         raise CommandError(str(exc)) from None
     if args.json:
