@@ -155,7 +155,9 @@ def test_ctrl_c_while_the_commands_load_is_one_line_never_a_traceback(after):
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     text = err.decode("utf-8", "replace")
-    assert "Traceback" not in text and proc.returncode == 130, (proc.returncode, text)
+    # 130, or death by SIGINT itself when the interpreter re-raises the signal on its way out after an
+    # interrupt inside an import: a shell reports both as 130, and either way the one line was said
+    assert "Traceback" not in text and proc.returncode in (130, -signal.SIGINT), (proc.returncode, text)
     assert text.strip().splitlines() == ["lhref: interrupted"]
 
 
