@@ -72,9 +72,9 @@ def _check(args) -> None:
     from reference.harness.bounds import cap_workers
     args.workers = cap_workers(args.workers)
     from reference.harness import files
-    from reference.harness.llms import replayed_file
+    from reference.harness.llms import replay_input
     files.check_paths({"--record": getattr(args, "record", None), "--svg": getattr(args, "svg", None)},
-                      {"the recording --llm replays": replayed_file(args.llm)})
+                      replay_input(args.llm))
     if args.record and args.workers > 1:
         raise CommandError("--record needs --workers 1 (one process appends the calls in job order)")
     from llm_stub.household import ScriptedHouseholdLLM

@@ -156,8 +156,8 @@ def _bench_real(args) -> int:
         raise CommandError(f"--tasks must be 1-{len(TABLETOP_TASKS)}, got {args.tasks}")
     if args.concurrency < 1 or args.episodes < 1:
         raise CommandError("--concurrency and --episodes must be at least 1")
-    replayed = args.llm[len("replay:"):] if args.llm.startswith("replay:") else None
-    files.check_paths({"--record": args.record, "--log": args.log}, {"the recording --llm replays": replayed})
+    from reference.harness.llms import replay_input
+    files.check_paths({"--record": args.record, "--log": args.log}, replay_input(args.llm))
     figures, log, records = run_bench(args, _backend(args))
     failure = first_failure(figures)
     if failure is not None:  # a model that did not answer measured nothing: no figures, no files

@@ -68,16 +68,15 @@ def _load(paths) -> list:
 def _collect(args) -> int:
     from llm_stub.recorded import record_line
     from reference.harness import bounds, files
-    from reference.harness.llms import make_llm
+    from reference.harness.llms import make_llm, replay_input
     from reference.llm import LLMError
 
     if args.per_purpose < 1 or args.concurrency < 1:
         raise CommandError("--per-purpose and --concurrency must be at least 1")
     if args.llm == "scripted":
         raise CommandError("corpus collect needs a model: --llm openai:URL --model NAME (or replay:FILE)")
-    replayed = args.llm[len("replay:"):] if args.llm.startswith("replay:") else None
     files.check_paths({"--out": args.out, "--record": args.record},
-                      {"the recording --llm replays": replayed, **{f"the source recording {s}": s for s in args.sources}})
+                      {**replay_input(args.llm), **{f"the source recording {s}": s for s in args.sources}})
     requests = pick_requests(_load(args.sources), args.per_purpose)
     if args.purposes is not None:
         wanted = [p.strip() for p in args.purposes.split(",")]

@@ -15,7 +15,7 @@ from reference import dahlia
 from reference.commands import CommandError
 from reference.dahlia_examples import EXAMPLE_SEEDS
 from reference.harness import files, progress
-from reference.harness.llms import replayed_file
+from reference.harness.llms import replay_input
 from reference.harness.tabletop import make_llm, run_episode, tabletop_env
 from reference.harness.transcripts import RecordingLLM
 
@@ -86,7 +86,7 @@ def _dahlia(args) -> int:
     if args.max_episodes < 1:
         raise CommandError(f"--max-episodes must be at least 1, got {args.max_episodes}")
     files.check_paths({"--record": args.record, "--trace": args.trace, "--html": args.html, "--render": args.render},
-                      {"the recording --llm replays": replayed_file(args.llm)}, folders=frozenset({"--render"}))
+                      replay_input(args.llm), folders=frozenset({"--render"}))
     llm = make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout,
                    text_only=args.llm_text_only)
     config = dahlia.Config(max_episodes=args.max_episodes, seed=args.seed)
@@ -227,8 +227,7 @@ def _bench(args) -> int:
     all_tasks = TABLE3 + TABLE4
     tasks = _split(args.tasks, all_tasks, "task")
     variants = _split(args.variants, BENCH_ORDER, "variant")
-    files.check_paths({"--record": args.record, "--svg": args.svg},
-                      {"the recording --llm replays": replayed_file(args.llm)})
+    files.check_paths({"--record": args.record, "--svg": args.svg}, replay_input(args.llm))
     make_llm(args.llm, args.model, None, args.api_key_env, args.llm_timeout,
              text_only=args.llm_text_only)  # a bad --llm is one line before anything runs
     factory = lambda: make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout,

@@ -15,7 +15,7 @@ from reference.commands import CommandError
 from reference.commands.table5 import CALVIN, FRANKA
 from reference.commands.dahlia import episode_account, plural
 from reference.harness import files
-from reference.harness.llms import replayed_file
+from reference.harness.llms import replay_input
 
 
 def register(subparsers) -> None:
@@ -84,7 +84,7 @@ def _run(args) -> int:
     if args.max_episodes < 1:
         raise CommandError(f"--max-episodes must be at least 1, got {args.max_episodes}")
     kitchen_env(args.task, args.seed)  # bad task / seed: one-line error before anything runs
-    files.check_paths({"--record": args.record, "--render": args.render}, {"the recording --llm replays": replayed_file(args.llm)},
+    files.check_paths({"--record": args.record, "--render": args.render}, replay_input(args.llm),
                       folders=frozenset({"--render"}))
     llm = make_llm(args.llm, args.model, args.record, args.api_key_env, args.llm_timeout,
                    text_only=args.llm_text_only)

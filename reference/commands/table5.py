@@ -82,8 +82,8 @@ def _table5(args) -> int:
     _check_seeds(args.seeds)
     tasks = _tasks(args.tasks)
     from reference.harness import files
-    from reference.harness.llms import replayed_file
-    files.check_paths({"--record": args.record, "--svg": args.svg}, {"the recording --llm replays": replayed_file(args.llm)})
+    from reference.harness.llms import replay_input
+    files.check_paths({"--record": args.record, "--svg": args.svg}, replay_input(args.llm))
     from reference.harness.tabletop import make_llm
     make_llm(args.llm, args.model, None, args.api_key_env, args.llm_timeout,
              text_only=args.llm_text_only)  # a bad --llm: one line before anything runs

@@ -60,9 +60,8 @@ def check_outputs(args) -> None:
     outputs = {flag: getattr(args, attr, None) for flag, attr in
                (("--record", "record"), ("--trace", "trace"), ("--svg", "svg"), ("--dot", "dot"),
                 ("--html", "html"))}
-    llm = getattr(args, "llm", "")
-    files.check_paths(outputs, {"the recording --llm replays": llm[len("replay:"):] if llm.startswith("replay:")
-                                else None})
+    from reference.harness.llms import replay_input
+    files.check_paths(outputs, replay_input(getattr(args, "llm", "")))
 
 
 def check_task(split: str, difficulty: str, index: int) -> dict:

@@ -177,7 +177,8 @@ def number_list(text: str, where: str, low: float | None = 0.0) -> list[float]:
         try:
             value = float(item)
         except ValueError:
-            raise InputError(f"{where}: item {i} is {item.strip()[:40]!r}, not a number (give e.g. 0,0.2,0.4)") from None
+            raise InputError(f"{where}: item {i} is {item.strip()[:40]!r}, not a number (give e.g. 0,0.2,0.4)") \
+                from None
         if not math.isfinite(value) or (low is not None and value < low):
             raise InputError(f"{where}: item {i} is {item.strip()}; expected a finite number"
                              + (f" of at least {low:g}" if low is not None else ""))

@@ -52,6 +52,11 @@ def replayed_file(spec: str) -> str | None:
     return spec[len("replay:"):] if spec.startswith("replay:") else None
 
 
+def replay_input(spec: str) -> dict:
+    """``--llm replay:FILE`` as an input for `files.check_paths`, so that no output of the command overwrites it."""
+    return {"the recording --llm replays": replayed_file(spec)}
+
+
 def build_llm(args, scripted_factory) -> CheckedLLM:
     """The LLM of ``args`` (see `add_llm_arguments`), wrapped for recording and metering; LLMError on a bad spec."""
     return make_llm(args.llm, args.model, args.record, scripted_factory, args.api_key_env,
@@ -91,7 +96,7 @@ def make_llm(spec: str, model: str | None, record, scripted_factory,
         raise LLMError(f"--api-key-env applies only to --llm openai:...; --llm {spec} needs no key")
     if text_only and not openai:
         raise LLMError(f"--llm-text-only applies only to --llm openai:...; --llm {spec} sends nothing")
-    if record and spec.startswith("replay:") and Path(spec[len("replay:"):]).resolve() == Path(record).resolve():
+    if record and replayed_file(spec) and Path(replayed_file(spec)).resolve() == Path(record).resolve():
         raise LLMError(f"--record {record} is the recording --llm replays; record into another file")
     if spec == "scripted":
         llm = scripted_factory()
