@@ -83,12 +83,13 @@ def _host() -> CallHost:
     return CallHost({"move": lambda *args, **kwargs: None}, {"move"}, (), 10**9, time.monotonic() + 3600, 3600.0)
 
 
-def _feed(data: bytes) -> tuple[float, int, _Watch]:
+def _feed_once(data: bytes, traced: bool) -> tuple[float, int, _Watch]:
     plug = _Plug()
     worker = type("Worker", (), {"plan": plug.ours, "out_r": plug.out_r})()
     watch = _Watch(None, worker, _host(), BUDGETS)
     gc.collect()  # the test process's own garbage is not the message's cost
-    tracemalloc.start()
+    if traced:
+        tracemalloc.start()
     start = time.thread_time()
     try:
         for offset in range(0, len(data), 65536):  # as _receive gets it: at most 64 KiB a read
@@ -96,10 +97,21 @@ def _feed(data: bytes) -> tuple[float, int, _Watch]:
                 break
             watch._messages(data[offset:offset + 65536])
         cpu = time.thread_time() - start
-        _, peak = tracemalloc.get_traced_memory()
+        peak = tracemalloc.get_traced_memory()[1] if traced else 0
     finally:
-        tracemalloc.stop()
+        if traced:
+            tracemalloc.stop()
         plug.close()
+    return cpu, peak, watch
+
+
+def _feed(data: bytes) -> tuple[float, int, _Watch]:
+    """The host's thread CPU and peak traced memory for `data`, and the watch that read it.
+
+    CPU is taken from a run without tracemalloc, which multiplies the host's CPU five- to sevenfold
+    (and so would make the bound measure the tracer); memory from a second, traced run."""
+    cpu, _, watch = _feed_once(data, traced=False)
+    _, peak, _ = _feed_once(data, traced=True)
     return cpu, peak, watch
 
 
