@@ -87,7 +87,10 @@ def _feed_once(data: bytes, traced: bool) -> tuple[float, int, _Watch]:
     plug = _Plug()
     worker = type("Worker", (), {"plan": plug.ours, "out_r": plug.out_r})()
     watch = _Watch(None, worker, _host(), BUDGETS)
-    gc.collect()  # the test process's own garbage is not the message's cost
+    # A collection of the test process's own heap (large after thousands of tests) is not the message's
+    # cost, so none runs inside the window; cycles the host makes are few and freed after it.
+    collecting = gc.isenabled()
+    gc.disable()
     if traced:
         tracemalloc.start()
     start = time.thread_time()
@@ -101,6 +104,8 @@ def _feed_once(data: bytes, traced: bool) -> tuple[float, int, _Watch]:
     finally:
         if traced:
             tracemalloc.stop()
+        if collecting:
+            gc.enable()
         plug.close()
     return cpu, peak, watch
 
