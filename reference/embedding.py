@@ -20,6 +20,7 @@ embedder (e.g. a sentence transformer) plugs in through the `Embedder` protocol;
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import math
 import operator
@@ -102,13 +103,15 @@ def hashgram(text: str) -> Vector:
     for a, b in zip(ws, ws[1:]):
         index = bucket("b:" + a + " " + b)
         sums[index] = get(index, 0.0) + BIGRAM_WEIGHT
+    # Step 4. fsum is exactly rounded, so summing the non-zero squares alone gives the same length as
+    # summing all DIMENSIONS of them, and a zero component divided by it stays 0.0.
+    length = math.sqrt(math.fsum([total * total for total in sums.values()]))
     vector = [0.0] * DIMENSIONS
-    for index, total in sums.items():
-        vector[index] = total
-    length = math.sqrt(math.fsum(x * x for x in vector))
     if length == 0.0:
         return tuple(vector)
-    return tuple(x / length for x in vector)
+    for index, total in sums.items():
+        vector[index] = total / length
+    return tuple(vector)
 
 
 class HashGramEmbedder:
@@ -145,22 +148,50 @@ class Indexed:
     sparse vectors such as hashgram's, which is what makes scanning all of D_expert cheap.
     """
 
-    __slots__ = ("indices", "values", "length")
+    __slots__ = ("indices", "values", "length", "_pick")
 
     def __init__(self, vector: Sequence[float]) -> None:
         self.indices = tuple(i for i, x in enumerate(vector) if x != 0.0)
         self.values = tuple(vector[i] for i in self.indices)
         self.length = math.sqrt(math.fsum(x * x for x in self.values))
+        # picks the query's entries at our indices as a tuple in one C call (itemgetter of one index
+        # returns the entry itself, so a vector of one entry goes the slow way)
+        self._pick = operator.itemgetter(*self.indices) if len(self.indices) > 1 else None
 
     def sim(self, query: Sequence[float], query_length: float) -> float:
         if self.length == 0.0 or query_length == 0.0:
             return 0.0
-        dot = sum(map(operator.mul, self.values, map(query.__getitem__, self.indices)))  # fixed order
+        entries = self._pick(query) if self._pick is not None else [query[i] for i in self.indices]
+        # Summed left to right from 0.0, in increasing index order. (Not `sum`: from Python 3.12 it
+        # compensates float rounding, so its last bits, and the rankings that ties decide, would
+        # depend on the Python version.)
+        dot = functools.reduce(operator.add, map(operator.mul, self.values, entries), 0.0)
         return min(1.0, max(0.0, dot / (self.length * query_length)))
 
 
+class IndexedBlock:
+    """Several `Indexed` vectors compared with one query: ``block.sims(block.as_query(q), |q|)[r]`` is
+    ``vectors[r].sim(q, |q|)``. This one compares them one by one, as the definition reads;
+    `reference.harness.numpy_block.NumpyBlock` gives the same bits with array operations, and the
+    harness passes it to `ExpertIndex` (tests/test_embedding_indexed.py checks the two agree).
+    """
+
+    __slots__ = ("vectors",)
+
+    def __init__(self, vectors: Sequence[Indexed]) -> None:
+        self.vectors = tuple(vectors)
+
+    @staticmethod
+    def as_query(vector: Sequence[float]) -> Sequence[float]:
+        """``vector`` in the form `sims` takes (converted once for many blocks)."""
+        return vector
+
+    def sims(self, query: Sequence[float], query_length: float) -> list[float]:
+        return [vector.sim(query, query_length) for vector in self.vectors]
+
+
 def length(vector: Sequence[float]) -> float:
-    return math.sqrt(math.fsum(x * x for x in vector))
+    return math.sqrt(math.fsum(map(operator.mul, vector, vector)))
 
 
 def sim(u: Sequence[float], v: Sequence[float]) -> float:

@@ -25,7 +25,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from reference import costs
-from reference.embedding import Embedder, Indexed, Vector, length
+from reference.embedding import Embedder, Indexed, IndexedBlock, Vector, length
 
 TOP_K = 8
 SIMILAR = 0.6
@@ -79,7 +79,10 @@ class ExpertIndex:
     """D_expert with every vector computed once (Sec. III-B: 'We construct D_expert ... use it only for cost estimation')."""
 
     def __init__(self, segments: Sequence[ExpertSegment], embedder: Embedder,
-                 top_k: int = TOP_K, temperature: float = costs.TEMPERATURE, alpha: float = costs.ALPHA) -> None:
+                 top_k: int = TOP_K, temperature: float = costs.TEMPERATURE, alpha: float = costs.ALPHA,
+                 block: type = IndexedBlock) -> None:
+        """``block`` compares a goal group's start observations with a query at once: `IndexedBlock`,
+        one by one, or any class giving the same bits (the harness passes an array version)."""
         self.segments = tuple(segments)
         self.embedder = embedder
         self.top_k, self.temperature, self.alpha = top_k, temperature, alpha
@@ -93,6 +96,9 @@ class ExpertIndex:
         observation_vectors: dict[str, Indexed] = {}  # one vector per distinct text: similarities memoised by id
         self.state_vectors = [[observation_vectors.setdefault(o, Indexed(v)) for o, v in
                                zip(s.observations, embedder.embed(list(s.observations)))] for s in self.segments]
+        # the start observations of each goal group's segments, compared with a subtask's start at once
+        self.block = block
+        self.start_blocks = [block([self.state_vectors[i][0] for i in members]) for _, _, members in self.goal_groups]
         self.containing: dict[str, list[int]] = {}  # action key -> segments that contain it, in D_expert order
         for i, keys in enumerate(self.keys):
             for key in sorted(set(keys)):
@@ -123,19 +129,16 @@ class ExpertIndex:
         by_goal = self._goal_ranking.get(subtask)
         if by_goal is None:
             by_goal = self._goal_ranking[subtask] = sorted(
-                ((vec.sim(goal_vec, goal_len), members) for _, vec, members in self.goal_groups),
+                ((vec.sim(goal_vec, goal_len), members, block)
+                 for (_, vec, members), block in zip(self.goal_groups, self.start_blocks)),
                 key=lambda item: -item[0])
         ranked: list[tuple[float, int, float]] = []
-        state_sims = self._similarities_to(start_observation)  # segments may share a start observation
-        for goal_sim, members in by_goal:
+        obs_array = self.block.as_query(obs_vec)
+        for goal_sim, members, block in by_goal:
             if len(ranked) >= self.top_k and -(goal_sim + 1.0) / 2.0 > ranked[self.top_k - 1][0]:
                 break
-            for i in members:
-                start = self.state_vectors[i][0]
-                state_sim = state_sims.get(id(start))
-                if state_sim is None:
-                    state_sim = state_sims[id(start)] = start.sim(obs_vec, obs_len)
-                ranked.append((-(goal_sim + state_sim) / 2.0, i, goal_sim))
+            ranked += [(-(goal_sim + state_sim) / 2.0, i, goal_sim)
+                       for i, state_sim in zip(members, block.sims(obs_array, obs_len))]
             ranked.sort()
             del ranked[self.top_k:]
         chosen = ranked[: self.top_k]

@@ -12,6 +12,7 @@ from functools import lru_cache
 
 from reference.embedding import HashGramEmbedder
 from reference.expert import ExpertIndex, ExpertSegment
+from reference.harness.numpy_block import NumpyBlock
 from worlds.household.errors import HouseholdError
 from worlds.household.fixtures import known_split, load_expert, load_tasks
 from worlds.household.subtasks import parse_subtask
@@ -25,6 +26,7 @@ class AgentWorld:
         rooms = sorted((graph.nodes[r].class_name, r) for r in graph.rooms)
         self.rooms_line = "rooms: " + "; ".join(f"{name} ({i})" for name, i in rooms)
         self._texts: dict = {}
+        self._subtasks: dict = {}  # subtask text -> parsed subtask or the error text (searches re-check the same ones)
 
     def _observe(self, state):
         """(observation text with the rooms line, observation data), computed once per state."""
@@ -42,10 +44,16 @@ class AgentWorld:
 
     def subtask_done(self, state, subtask: str) -> bool:
         """TTA*'s termination condition of ``subtask``, evaluated on what the agent observes in ``state``."""
-        try:
-            parsed = parse_subtask(subtask)
-        except HouseholdError as exc:
-            raise ValueError(str(exc)) from None
+        parsed = self._subtasks.get(subtask) if isinstance(subtask, str) else None
+        if parsed is None:
+            try:
+                parsed = parse_subtask(subtask)
+            except HouseholdError as exc:
+                parsed = str(exc)
+            if isinstance(subtask, str):
+                self._subtasks[subtask] = parsed
+        if isinstance(parsed, str):
+            raise ValueError(parsed)
         return observed_subtask_done(self._observe(state)[1], parsed)
 
     def goal_status(self, state) -> tuple[int, int]:
@@ -141,7 +149,7 @@ def expert_index(embedding: str = "hashgram-v1") -> ExpertIndex:
         embedder = MiniLMEmbedder()
     else:
         raise TaskError(f"unknown embedding {embedding!r}; known: {', '.join(EMBEDDINGS)}")
-    return ExpertIndex(expert_segments(load_expert()), embedder)
+    return ExpertIndex(expert_segments(load_expert()), embedder, block=NumpyBlock)
 
 
 def whole_trajectories(records: list[dict]) -> list[ExpertSegment]:
@@ -152,4 +160,4 @@ def whole_trajectories(records: list[dict]) -> list[ExpertSegment]:
 
 @lru_cache(maxsize=1)
 def global_expert_index() -> ExpertIndex:
-    return ExpertIndex(whole_trajectories(load_expert()), HashGramEmbedder())
+    return ExpertIndex(whole_trajectories(load_expert()), HashGramEmbedder(), block=NumpyBlock)
