@@ -2,6 +2,7 @@
 
 import json
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -34,32 +35,51 @@ def test_each_task_tree_suite_has_at_least_25_cases(suite):
     assert len(list((GOLDEN / suite).glob("*.json"))) >= 25
 
 
-def test_regen_reproduces_the_committed_files_byte_for_byte(tmp_path):
-    golden.regen(tmp_path)
-    assert tree_files(tmp_path) == tree_files(GOLDEN)
+@pytest.fixture(scope="module")
+def regenerated(tmp_path_factory):
+    """One fresh regen, shared by the tests that only read it."""
+    out = tmp_path_factory.mktemp("regen") / "golden"
+    golden.regen(out)
+    return out
 
 
-@pytest.mark.parametrize("seed", ["0", "1", "4242"])
-def test_regen_is_identical_under_any_hash_seed(tmp_path, seed):
-    out = tmp_path / "golden"
-    proc = lhref("golden", "regen", "--out", str(out), env={"PYTHONHASHSEED": seed})
-    assert proc.returncode == 0, proc.stderr
-    assert tree_files(out) == tree_files(GOLDEN)
+def test_regen_reproduces_the_committed_files_byte_for_byte(regenerated):
+    assert tree_files(regenerated) == tree_files(GOLDEN)
 
 
-def test_second_regen_changes_no_byte(tmp_path):
-    golden.regen(tmp_path)
-    first = {p: (p.read_bytes(), p.stat().st_mtime_ns) for p in tmp_path.rglob("*.json")}
-    golden.regen(tmp_path)
-    assert {p: (p.read_bytes(), p.stat().st_mtime_ns) for p in tmp_path.rglob("*.json")} == first
+def test_regen_is_identical_under_any_hash_seed(tmp_path):
+    """Two other hash seeds, in processes of their own run side by side (the in-process regen above has a
+    third, random one)."""
+    runs = {seed: subprocess.Popen([sys.executable, "-m", "reference", "golden", "regen", "--out",
+                                    str(tmp_path / seed)], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                   text=True, env={**os.environ, "PYTHONHASHSEED": seed})
+            for seed in ("0", "4242")}
+    for seed, proc in runs.items():
+        _, err = proc.communicate(timeout=600)
+        assert proc.returncode == 0, err
+        assert tree_files(tmp_path / seed) == tree_files(GOLDEN), f"PYTHONHASHSEED={seed}"
 
 
-def test_regen_removes_stale_cases(tmp_path):
-    golden.regen(tmp_path)
-    stale = tmp_path / "task_tree.construct" / "no-longer-generated.json"
+@pytest.fixture(scope="module")
+def regenerated_twice(regenerated, tmp_path_factory):
+    """A copy of the regen (times kept) with a stale case planted, regenerated again: (before, after)."""
+    out = tmp_path_factory.mktemp("again") / "golden"
+    shutil.copytree(regenerated, out)
+    stale = out / "task_tree.construct" / "no-longer-generated.json"
     stale.write_text("{}", encoding="utf-8")
-    golden.regen(tmp_path)
-    assert not stale.exists()
+    before = {p.relative_to(out): (p.read_bytes(), p.stat().st_mtime_ns) for p in out.rglob("*.json") if p != stale}
+    golden.regen(out)
+    return out, before
+
+
+def test_second_regen_changes_no_byte(regenerated_twice):
+    out, before = regenerated_twice
+    assert {p.relative_to(out): (p.read_bytes(), p.stat().st_mtime_ns) for p in out.rglob("*.json")} == before
+
+
+def test_regen_removes_stale_cases(regenerated_twice):
+    out, _ = regenerated_twice
+    assert not (out / "task_tree.construct" / "no-longer-generated.json").exists()
 
 
 def _copy_suite(tmp_path, suite="task_tree.execute"):
