@@ -52,6 +52,9 @@ class LLMRequest:
     def __post_init__(self) -> None:
         if self.n < 1:
             raise ValueError(f"LLMRequest: n must be at least 1, got {self.n}")
+        if isinstance(self.temperature, int) and not isinstance(self.temperature, bool):
+            # a request is matched by value (README "Transcripts"): temperature 1 is the request of temperature 1.0
+            object.__setattr__(self, "temperature", float(self.temperature))
 
     def to_json(self) -> dict:
         return {"messages": [m.to_json() for m in self.messages],
