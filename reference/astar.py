@@ -196,6 +196,15 @@ class SubtaskSearch:
     relevant: Relevant
 
 
+def _subtask_done(world: SubtaskWorld, state: Any, subtask: str) -> bool:
+    """Alg. 3's termination condition of the subtask; a world that cannot read the subtask text, in the start
+    state or in any state the search reaches, makes it `UnreadableSubtask` (A3)."""
+    try:
+        return world.subtask_done(state, subtask)
+    except ValueError as exc:
+        raise UnreadableSubtask(str(exc)) from exc
+
+
 def astar_search(world: SubtaskWorld, llm: LLM, index: ExpertIndex, goal: str, subtask: str, state: Any,
                  seed: int = 0, config: SearchConfig = SearchConfig(),
                  evaluation: Evaluation | None = None) -> SearchResult:
@@ -206,11 +215,7 @@ def astar_search(world: SubtaskWorld, llm: LLM, index: ExpertIndex, goal: str, s
     when the world cannot read ``subtask``.
     """
     trace = SearchTrace(state)
-    try:
-        already_done = world.subtask_done(state, subtask)
-    except ValueError as exc:
-        raise UnreadableSubtask(str(exc)) from exc
-    if already_done:
+    if _subtask_done(world, state, subtask):
         return trace.finish("already done", success=True)  # an already-satisfied subtask costs nothing
     relevant = index.relevant(subtask, world.observation_text(state))  # D_rel, once per subtask search
     task = SubtaskSearch(world, llm, goal, subtask, seed, config, evaluation or TTAEvaluation(index), relevant)
@@ -233,7 +238,7 @@ def astar_search(world: SubtaskWorld, llm: LLM, index: ExpertIndex, goal: str, s
         if not ok:
             continue  # invalid: counted against Exec and pruned
         node.state = new_state
-        if world.subtask_done(new_state, subtask):
+        if _subtask_done(world, new_state, subtask):
             return trace.finish("done", success=True, goal_node=node)
         if node.depth >= config.max_depth:
             continue  # at the depth limit: not expanded

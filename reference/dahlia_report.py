@@ -94,8 +94,17 @@ def _refuse_constant(name: str) -> None:
 
 
 def _point(value: object) -> bool:
-    return (isinstance(value, list) and len(value) == 3
-            and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value))
+    """Three finite numbers that fit a double (a 400-digit integer does not: it has no float to print)."""
+    return isinstance(value, list) and len(value) == 3 and all(_coordinate(v) for v in value)
+
+
+def _coordinate(value: object) -> bool:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return False
+    try:
+        return math.isfinite(float(value))
+    except OverflowError:
+        return False
 
 
 def render_feedback(episode: int, status: str, error: dict | None, verdict: Report) -> list[str]:

@@ -15,11 +15,13 @@ from reference.task_tree import Node, TaskTreeError, add_child, validate_tree
 
 def tree_from_json(data: object, where: str = "tree") -> Node:
     """Build a task tree from its JSON form; TaskTreeError names the offending field."""
-    # Iterative, so that a deep chain cannot exhaust the recursion limit.
+    # Iterative, so that a deep chain cannot exhaust the recursion limit; each node's field path is a link to
+    # its parent's (rendered only for an error), so that a chain 100,000 deep costs linear time.
     root = Node(None)
-    stack: list[tuple[object, str, Node | None]] = [(data, where, None)]
+    stack: list[tuple[object, tuple, Node | None]] = [(data, (where,), None)]
     while stack:
-        obj, path, parent = stack.pop()
+        obj, trail, parent = stack.pop()
+        path = _Path(trail)
         if not isinstance(obj, dict):
             raise TaskTreeError(f"{path}: expected an object with 'subtask' and 'children', got {type(obj).__name__}")
         extra = sorted(set(obj) - {"subtask", "children"})
@@ -41,9 +43,23 @@ def tree_from_json(data: object, where: str = "tree") -> Node:
         if not isinstance(children, list):
             raise TaskTreeError(f"{path}.children: expected a list, got {type(children).__name__}")
         for i in reversed(range(len(children))):  # reversed: the stack pops them in order
-            stack.append((children[i], f"{path}.children[{i}]", node))
+            stack.append((children[i], (trail, i), node))
     validate_tree(root)
     return root
+
+
+class _Path:
+    """A field path such as ``tree.children[0].children[2]``, kept as links and written out when formatted."""
+
+    def __init__(self, trail: tuple) -> None:
+        self.trail = trail
+
+    def __format__(self, spec: str) -> str:
+        indices, trail = [], self.trail
+        while len(trail) == 2:
+            trail, index = trail
+            indices.append(index)
+        return trail[0] + "".join(f".children[{i}]" for i in reversed(indices))
 
 
 def tree_to_json(root: Node) -> dict:
@@ -78,6 +94,45 @@ def child_id(parent_id: str, index: int) -> str:
 def node_ids(root: Node) -> dict[int, str]:
     """Map id(node) -> node id; identity-keyed, so equal texts never collide."""
     return {id(node): node_id for node_id, node in preorder(root)}
+
+
+def node_at(root: Node, node_id: str) -> Node | None:
+    """The node a node id names, or None: ids are ``""`` or dot-joined child indices written in ASCII digits
+    without leading zeros (``"0.2.1"``; ``"00"``, ``"0."`` and ``"٠"`` name no node)."""
+    if node_id == "":
+        return root
+    node = root
+    for part in node_id.split("."):
+        if not (part.isascii() and part.isdigit()) or (len(part) > 1 and part[0] == "0"):
+            return None
+        index, child = int(part), node.first_child
+        while index and child is not None:
+            child, index = child.next_sibling, index - 1
+        if child is None:
+            return None
+        node = child
+    return node
+
+
+def ids_of(nodes: list[Node]) -> list[str]:
+    """The ids of some nodes of one tree, each computed from its parent's (memoised), not from the whole tree."""
+    known: dict[int, str] = {}
+    positions: dict[int, dict[int, int]] = {}  # id(parent) -> id(child) -> its index
+
+    def id_of(node: Node) -> str:
+        chain = []
+        while node.parent is not None and id(node) not in known:
+            chain.append(node)
+            node = node.parent
+        prefix = known.get(id(node), "")
+        for item in reversed(chain):
+            parent = item.parent
+            if id(parent) not in positions:
+                positions[id(parent)] = {id(c): i for i, c in enumerate(parent.children())}
+            prefix = child_id(prefix, positions[id(parent)][id(item)])
+            known[id(item)] = prefix
+        return prefix
+    return [id_of(n) for n in nodes]
 
 
 def nodes_by_id(root: Node) -> dict[str, Node]:

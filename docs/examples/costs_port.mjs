@@ -157,6 +157,15 @@ const run = {
   "embedding.hashgram-v1": (d) => ({ vectors: texts(d.texts, "texts").map(embed) }),
 }[process.argv[2]];
 if (!run) { console.error(`unknown suite ${process.argv[2]}`); process.exit(2); }
+const FIELDS = {                                  // every suite refuses a field it does not define (spec-notes V7)
+  "costs.norm": ["x"], "costs.softmax_weights": ["similarities", "temperature"],
+  "costs.c_path": ["embedding", "goal", "history", "relevant", "temperature"],
+  "costs.c_state": ["embedding", "observation", "state_set"], "costs.g": ["alpha", "c_path", "c_state"],
+  "costs.h": ["alpha", "c_action", "c_key"], "costs.f": ["g", "h"], "costs.c_action": ["futures"],
+  "costs.c_key": ["action", "d_prog"], "embedding.hashgram-v1": ["texts"],
+  "costs.score": ["action", "config", "embedding", "expert", "future_lengths", "history", "observation",
+                  "start_observation", "subtask"],
+}[process.argv[2]];
 // Counts must be written as integers: 0.0, -0.0 and 1e2 are numbers, not counts (porting.md "Numbers and JSON").
 // JSON.parse reads every number as a double, so the reviver notes, per holder, the keys whose number text has
 // a fraction or an exponent; it sees the text where JSON.parse passes it (node >= 21, or node 20 with
@@ -184,6 +193,7 @@ for await (const line of createInterface({ input: process.stdin })) {
   try {
     const data = parse(line);
     check(data !== null && typeof data === "object" && !Array.isArray(data), "input: an object");
+    for (const k of Object.keys(data)) check(FIELDS.includes(k), `unexpected field ${k}`);
     console.log(JSON.stringify(run(data)));
   } catch (e) {
     if (!(e instanceof DomainError)) throw e;

@@ -134,7 +134,8 @@ def _run(args) -> int:
     for number, raw in enumerate(sys.stdin.buffer, start=1):
         if not raw.strip():
             continue
-        print(golden.compact_json(golden_tools.answer_line(suite, raw, number)), flush=True)
+        sys.stdout.buffer.write(golden_tools.answer_text(suite, raw, number))  # bytes: the locale cannot change them
+        sys.stdout.buffer.flush()
     return 0
 
 

@@ -17,6 +17,7 @@ import json
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 
+from reference.golden import json_text
 from reference.golden.vectors import CaseError, Suite, compact_json, is_error, run_input
 from reference.rng import seeded_rng
 
@@ -30,26 +31,46 @@ def generate(suite: Suite, n: int, seed: int) -> Iterator[dict]:
         yield suite.generate(seeded_rng(f"{suite.name}/gen/{seed}/{i}"))
 
 
+INTERNAL_ERROR = "internal error of the reference"
+
+
 def answer_line(suite: Suite, raw: bytes, number: int) -> dict:
-    """What `lhref golden run` answers to one line of stdin: the expected object, or {"error": ...} naming the line."""
+    """What `lhref golden run` answers to one line of stdin: the expected object, or {"error": ...} naming the line.
+
+    Whatever the line holds, the answer is one object that `answer_text` can write as strict UTF-8 JSON. An
+    exception the suite does not name as outside its domain is a bug of the reference: it is still answered
+    (with `INTERNAL_ERROR` in the message, so that tests can tell it from a refusal) instead of ending the run.
+    """
     try:
-        data = json.loads(raw.decode("utf-8"), parse_constant=_refuse)
+        data = json_text.loads(raw.decode("utf-8"))
     except UnicodeDecodeError as exc:
         return {"error": f"stdin line {number}: not UTF-8 ({exc.reason} at byte {exc.start})"}
     except (ValueError, RecursionError) as exc:
         return {"error": f"stdin line {number}: not valid JSON: {exc}"}
     try:
         output = run_input(suite, data)
-        compact_json(output)  # a result JSON cannot carry (an overflow to infinity) is out of the domain
+        compact_json(output).encode("utf-8")  # a result JSON or UTF-8 cannot carry (an overflow) is out of the domain
     except CaseError as exc:
         return {"error": f"stdin line {number}: {exc}"}
     except RecursionError:
         return {"error": f"stdin line {number}: input: nested too deeply"}
-    except ValueError as exc:
-        if "JSON compliant" not in str(exc):
-            raise
-        return {"error": f"stdin line {number}: input: the result overflows ({exc})"}
+    except (ValueError, UnicodeEncodeError) as exc:
+        if "JSON compliant" not in str(exc) and not isinstance(exc, UnicodeEncodeError):
+            return _internal_error(number, exc)
+        return {"error": f"stdin line {number}: input: the result cannot be written as JSON text ({exc})"}
+    except Exception as exc:  # noqa: BLE001 - the tool's contract: every line gets one answer
+        return _internal_error(number, exc)
     return output
+
+
+def _internal_error(number: int, exc: Exception) -> dict:
+    return {"error": f"stdin line {number}: {INTERNAL_ERROR} ({type(exc).__name__}: {str(exc)[:200]!r})"}
+
+
+def answer_text(suite: Suite, raw: bytes, number: int) -> bytes:
+    """`answer_line` as the bytes of one line of strict JSON in UTF-8, newline included."""
+    text = compact_json(answer_line(suite, raw, number))
+    return text.encode("utf-8", errors="replace") + b"\n"  # a surrogate could only come from a message: "?"
 
 
 def _number(value: object) -> bool:
@@ -57,11 +78,28 @@ def _number(value: object) -> bool:
 
 
 def value_difference(expected: object, actual: object, tolerance: dict | None, path: str = "") -> str | None:
-    """Where two parsed JSON values differ under the number rule above (None when they agree)."""
+    """Where two parsed JSON values differ under the number rule above (None when they agree).
+
+    Iterative, depth first in key and index order, so that values of any depth compare; each pair's path is a
+    link to its parent's, written out only for the difference found."""
+    stack: list[tuple[object, object, tuple]] = [(expected, actual, (path,))]
+    while stack:
+        e, a, trail = stack.pop()
+        found = _pair_difference(e, a, tolerance)
+        if isinstance(found, str):
+            where = _path_text(trail)
+            return f"{where or ('' if found.startswith('.') else '.')}{found}"
+        for step, e_item, a_item in reversed(found):
+            stack.append((e_item, a_item, (trail, step)))
+    return None
+
+
+def _pair_difference(expected: object, actual: object, tolerance: dict | None):
+    """A difference of this pair itself (``": ..."``, or ``".key: missing"`` for a key), else its sub-pairs."""
     if is_error(expected) or is_error(actual):
         if is_error(expected) and is_error(actual):
-            return None
-        return f"{path or '.'}: expected {'an error' if is_error(expected) else 'a result'}, " \
+            return []
+        return f": expected {'an error' if is_error(expected) else 'a result'}, " \
                f"got {'an error' if is_error(actual) else 'a result'}"
     if _number(expected) and _number(actual):
         limit = tolerance["abs"] if tolerance else 0
@@ -69,34 +107,38 @@ def value_difference(expected: object, actual: object, tolerance: dict | None, p
             close = abs(expected - actual) <= limit  # NaN (inf - inf) compares False
         except OverflowError:  # a huge integer against a float
             close = False
-        if close:
-            return None
-        return f"{path or '.'}: expected {expected!r}, got {actual!r}"
+        return [] if close else f": expected {expected!r}, got {actual!r}"
     if isinstance(expected, dict) and isinstance(actual, dict):
-        for key in sorted(set(expected) | set(actual)):
-            if key not in actual:
-                return f"{path}.{key}: missing"
-            if key not in expected:
-                return f"{path}.{key}: unexpected"
-            found = value_difference(expected[key], actual[key], tolerance, f"{path}.{key}")
-            if found:
-                return found
-        return None
+        keys = sorted(set(expected) | set(actual))
+        for key in keys:
+            if key not in actual or key not in expected:
+                return f".{key}: {'missing' if key not in actual else 'unexpected'}"
+        return [(f".{key}", expected[key], actual[key]) for key in keys]
     if isinstance(expected, list) and isinstance(actual, list):
-        for i, (e, a) in enumerate(zip(expected, actual)):
-            found = value_difference(e, a, tolerance, f"{path}[{i}]")
-            if found:
-                return found
-        if len(expected) != len(actual):
-            return f"{path or '.'}: expected {len(expected)} items, got {len(actual)}"
-        return None
+        pairs = [(f"[{i}]", e, a) for i, (e, a) in enumerate(zip(expected, actual))]
+        if len(expected) != len(actual):  # the items both have are compared first, as before
+            pairs.append(("", _LENGTHS, (len(expected), len(actual))))
+        return pairs
+    if expected is _LENGTHS:
+        return f": expected {actual[0]} items, got {actual[1]}"
     if type(expected) is not type(actual) or expected != actual:
-        return f"{path or '.'}: expected {_short(expected)}, got {_short(actual)}"
-    return None
+        return f": expected {_short(expected)}, got {_short(actual)}"
+    return []
+
+
+_LENGTHS = object()  # marks the check of two lists' lengths, made after their common items
+
+
+def _path_text(trail: tuple) -> str:
+    steps = []
+    while len(trail) == 2:
+        trail, step = trail
+        steps.append(step)
+    return trail[0] + "".join(reversed(steps))
 
 
 def _short(value: object) -> str:
-    text = json.dumps(value, ensure_ascii=False, sort_keys=True)
+    text = json_text.dumps(value)
     return text if len(text) <= 60 else text[:57] + "..."
 
 

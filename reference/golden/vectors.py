@@ -27,6 +27,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from reference.golden import suites as suites_package
+from reference.golden import json_text
+from reference.golden.domain import DomainError
 
 FORMAT = 1
 CASE_FIELDS = ("format", "suite", "case", "description", "spec", "input", "expected")
@@ -55,6 +57,7 @@ class Suite:
     tolerance: dict | None = None  # e.g. {"abs": 1e-9} for suites with floats
     doc: str = field(default="", compare=False)
     generate: Callable[[random.Random], dict] | None = field(default=None, compare=False)  # a random valid input
+    fields: tuple[str, ...] | None = None  # the input's top-level fields, when `run` does not refuse others itself
 
 
 DOMAIN_SPEC = ("fixtures/golden/README.md", "An input outside a suite's domain is answered with {\"error\": message}.")
@@ -74,7 +77,8 @@ def canonical_json(obj: object) -> str:
 
 
 def compact_json(obj: object) -> str:
-    return json.dumps(obj, sort_keys=True, separators=(",", ":"), ensure_ascii=False, allow_nan=False)
+    """One line: sorted keys, no spaces, UTF-8 text; any depth (`json_text`)."""
+    return json_text.dumps(obj)
 
 
 def all_suites() -> dict[str, Suite]:
@@ -94,9 +98,12 @@ def run_input(suite: Suite, data: object) -> dict:
     if not isinstance(data, dict):
         raise CaseError(f"input: expected an object, got {type(data).__name__}")
     _check_portable(data)
+    extra = sorted(set(data) - set(suite.fields)) if suite.fields is not None else []
+    if extra:  # unknown fields are refused in every suite alike (docs/spec-notes.md V7)
+        raise CaseError(f"input: unexpected field {extra[0]!r}")
     try:
         return suite.run(data)
-    except suite.input_errors as exc:
+    except (DomainError, *suite.input_errors) as exc:
         raise CaseError(f"input: {exc}") from None
 
 

@@ -19,8 +19,11 @@ from llm_stub.recorded import ReplayLLM
 from reference.llm import LLMRequest, LLMResponse
 
 
-class TranscriptError(ValueError):
-    """A replayed run asked the world something its transcript does not hold."""
+class TranscriptError(LookupError):
+    """A replayed run asked the world something its transcript does not hold.
+
+    Not a ValueError: the agent protocol reads a world's ValueError from ``subtask_done`` as "the world cannot
+    read this subtask" (the node fails, G2), and a missing transcript entry must end the replay instead."""
 
 
 class RecordingWorld:

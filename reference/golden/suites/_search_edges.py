@@ -90,18 +90,20 @@ EDGES = [
 
 def edge_inputs(costs_config: dict, record_world, record_llm) -> list[tuple[str, str, dict]]:
     """(case, description, input) per edge; ``record_*`` wrap the toy world and LLM as transcripts."""
+    return [(edge[0], edge[1], edge_input(edge, edge[4], costs_config, record_world, record_llm)) for edge in EDGES]
+
+
+def edge_input(edge: tuple, config: SearchConfig, costs_config: dict, record_world, record_llm) -> dict:
+    """The input of one edge's toy world and LLM searched under ``config``, recorded as transcripts."""
     from reference.embedding import HashGramEmbedder
     from reference.expert import ExpertIndex, ExpertSegment
 
     index = ExpertIndex([ExpertSegment(s["goal"], s["subtask"], tuple(s["actions"]), tuple(s["observations"]))
                          for s in EXPERT], HashGramEmbedder(), costs_config["top_k"], costs_config["temperature"],
                         costs_config["alpha"])
-    out = []
-    for name, description, world, llm, config in EDGES:
-        recording_world, recording_llm = record_world(world, ()), record_llm(llm)
-        astar_search(recording_world, recording_llm, index, GOAL, SUBTASK, (), 0, config)
-        out.append((name, description, {
-            "goal": GOAL, "subtask": SUBTASK, "seed": 0, "embedding": "hashgram-v1", "expert": EXPERT,
+    _, _, world, llm, _ = edge
+    recording_world, recording_llm = record_world(world, ()), record_llm(llm)
+    astar_search(recording_world, recording_llm, index, GOAL, SUBTASK, (), 0, config)
+    return {"goal": GOAL, "subtask": SUBTASK, "seed": 0, "embedding": "hashgram-v1", "expert": EXPERT,
             "config": {"search": config.as_dict(), "costs": costs_config},
-            "llm": recording_llm.calls, "world": recording_world.transcript}))
-    return out
+            "llm": recording_llm.calls, "world": recording_world.transcript}

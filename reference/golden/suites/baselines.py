@@ -18,6 +18,8 @@ from reference.baselines.llm_mcts_oracle import MCTSConfig, run_llm_mcts_oracle
 from reference.baselines.progprompt import ProgPromptConfig, run_progprompt
 from reference.golden.vectors import Case, Suite
 from reference.harness.belief_transcripts import TranscriptSimulator
+from reference.golden.domain import INTEGER, TEXT, check
+from reference.golden.suites._transcript_domain import check_transcripts
 from reference.harness.transcripts import TranscriptError, TranscriptWorld, transcript_llm
 from reference.llm import LLMError
 
@@ -44,6 +46,9 @@ def runner(method: str):
     run, config_type, _ = METHODS[method]
 
     def run_case(data: dict) -> dict:
+        check(data.get("goal"), TEXT, "goal")
+        check(data.get("seed"), INTEGER, "seed")
+        check_transcripts(data)
         try:
             config, budget = config_type(**data["config"]), Budget(**data["budget"])
         except (KeyError, TypeError) as exc:
@@ -99,4 +104,6 @@ def generator(method: str):
 
 
 ERRORS = (TranscriptError, LLMError, KeyError, TypeError, ValueError)  # ValueError: a count below 1 in the config
-SUITES = [Suite(f"baselines.{m}", runner(m), cases(m), ERRORS, TOLERANCE, generate=generator(m)) for m in METHODS]
+FIELDS = ("budget", "config", "goal", "llm", "seed", "world")
+SUITES = [Suite(f"baselines.{m}", runner(m), cases(m), ERRORS, TOLERANCE, generate=generator(m),
+                fields=FIELDS + (("belief",) if m == "llm_mcts" else ())) for m in METHODS]

@@ -358,7 +358,8 @@ def hashgram_cases():
 # --------------------------------------------------------------------------- inputs outside the domain
 
 OUT_OF_DOMAIN = {
-    "costs.norm": [("negative-length", "a negative mean length", {"x": -1})],
+    "costs.norm": [("negative-length", "a negative mean length", {"x": -1}),
+                   ("unknown-field", "every suite refuses a field it does not define", {"x": 1, "y": 2})],
     "costs.softmax_weights": [
         ("zero-temperature", "T must be positive", {"similarities": [0.5], "temperature": 0}),
         ("similarity-above-one", "similarities lie in [0, 1]", {"similarities": [1.5, 0.2], "temperature": 0.1}),
@@ -474,6 +475,13 @@ RUNS = [("costs.c_action", run_c_action, c_action_cases), ("costs.c_key", run_c_
         ("costs.norm", run_norm, norm_cases), ("costs.score", run_score, score_cases),
         ("costs.softmax_weights", run_softmax, softmax_cases),
         ("embedding.hashgram-v1", run_hashgram, hashgram_cases)]
+FIELDS = {"costs.c_action": ("futures",), "costs.c_key": ("action", "d_prog"),
+          "costs.c_path": ("embedding", "goal", "history", "relevant", "temperature"),
+          "costs.c_state": ("embedding", "observation", "state_set"), "costs.f": ("g", "h"),
+          "costs.g": ("alpha", "c_path", "c_state"), "costs.h": ("alpha", "c_action", "c_key"), "costs.norm": ("x",),
+          "costs.score": ("action", "config", "embedding", "expert", "future_lengths", "history", "observation",
+                          "start_observation", "subtask"),
+          "costs.softmax_weights": ("similarities", "temperature"), "embedding.hashgram-v1": ("texts",)}
 SUITES = [Suite(name, run, with_domain_errors(cases, OUT_OF_DOMAIN[name]), ERRORS, TOLERANCE,
-                generate=GENERATORS[name])
+                generate=GENERATORS[name], fields=FIELDS[name])
           for name, run, cases in RUNS]

@@ -10,7 +10,8 @@ import inspect
 
 from reference import dahlia, dahlia_prompts as prompts
 from reference.dahlia_examples import CURRICULUM
-from reference.golden.vectors import Case, Suite
+from reference.golden.domain import BOOL, NUMBER, TEXT, Kind, ListOf, MapOf, Pair, check, one_of
+from reference.golden.vectors import DOMAIN_SPEC, Case, Suite
 from reference.sandbox import Budgets, run_plan
 from reference.golden.suites._dahlia_replay import (RecordingAPI, RecordingLLM, RecordingWorld, ReplayAPI,
                                                     ReplayLLM, ReplayWorld)
@@ -43,32 +44,50 @@ def _docs(data: dict, field: str = "api_docs") -> dict[str, str]:
 # --------------------------------------------------------------------------- dahlia.prompt
 
 
+NULL = Kind("null", lambda v: v is None)
+VIEW_VALUE = one_of(TEXT, NUMBER, BOOL, NULL, ListOf(one_of(TEXT, NUMBER)))
+VIEW = {"camera?": TEXT, "objects?": ListOf(MapOf(VIEW_VALUE))}  # fixtures/golden/README.md, "Shared pieces"
+DOCS, EXAMPLES = MapOf(TEXT), ListOf(Pair(TEXT, TEXT))
+PROMPT_KIND = Kind("a prompt kind", lambda v: isinstance(v, str))
+PROMPT_INPUTS = {  # dahlia.prompt's domain, field by field, per kind
+    "planner": {"kind": PROMPT_KIND, "api_docs": DOCS, "examples": EXAMPLES, "objects": ListOf(TEXT),
+                "instruction": TEXT, "feedback?": ListOf(TEXT), "previous_code?": TEXT, "cot?": BOOL},
+    "cap": {"kind": PROMPT_KIND, "api_docs": DOCS, "examples": EXAMPLES, "objects": ListOf(TEXT), "instruction": TEXT},
+    "reporter": {"kind": PROMPT_KIND, "api_docs": DOCS, "examples": EXAMPLES, "instruction": TEXT, "code": TEXT,
+                 "execution": TEXT, "before": VIEW, "after": VIEW, "cot?": BOOL},
+    "parse_obj_name": {"kind": PROMPT_KIND, "dsc": TEXT, "ctxt": TEXT},
+    "parse_position": {"kind": PROMPT_KIND, "dsc": TEXT, "frame_doc": TEXT},
+    "parse_function": {"kind": PROMPT_KIND, "name": TEXT, "usage": TEXT, "api_docs": DOCS},
+    "parse_completion": {"kind": PROMPT_KIND, "dsc": TEXT, "ctxt": TEXT},
+}
+
+
 def run_prompt(data: dict) -> dict:
     (kind,) = _need(data, "kind")
+    if not isinstance(kind, str) or kind not in PROMPT_INPUTS:
+        raise DahliaInputError(f"kind: unknown prompt kind {kind!r}")
+    check(data, PROMPT_INPUTS[kind])
     if kind in ("planner", "cap"):
-        examples, objects, instruction = _need(data, "examples", "objects", "instruction")
-        doc = prompts.explain_all(_docs(data))
-        pairs = [(str(t), str(x)) for t, x in examples]
+        doc = prompts.explain_all(data["api_docs"])
+        pairs = [tuple(pair) for pair in data["examples"]]
         if kind == "cap":
-            return {"text": prompts.cap_prompt(doc, pairs, objects, instruction)}
-        return {"text": prompts.planner_prompt(doc, pairs, objects, instruction, data.get("feedback", []),
-                                               str(data.get("previous_code", "")), bool(data.get("cot", True)))}
+            return {"text": prompts.cap_prompt(doc, pairs, data["objects"], data["instruction"])}
+        return {"text": prompts.planner_prompt(doc, pairs, data["objects"], data["instruction"],
+                                               data.get("feedback", []), data.get("previous_code", ""),
+                                               data.get("cot", True))}
     if kind == "reporter":
-        examples, instruction, code, execution, before, after = _need(
-            data, "examples", "instruction", "code", "execution", "before", "after")
-        return {"text": prompts.reporter_prompt(prompts.explain_all(_docs(data)), [(str(t), str(x)) for t, x in examples],
-                                                instruction, code, execution, dahlia.observation_text(before),
-                                                dahlia.observation_text(after), bool(data.get("cot", True)))}
+        return {"text": prompts.reporter_prompt(prompts.explain_all(data["api_docs"]),
+                                                [tuple(pair) for pair in data["examples"]], data["instruction"],
+                                                data["code"], data["execution"], dahlia.observation_text(data["before"]),
+                                                dahlia.observation_text(data["after"]), data.get("cot", True))}
     if kind == "parse_obj_name":
-        return {"text": prompts.parse_obj_name_prompt(*_need(data, "dsc", "ctxt"))}
+        return {"text": prompts.parse_obj_name_prompt(data["dsc"], data["ctxt"])}
     if kind == "parse_position":
-        return {"text": prompts.parse_position_prompt(*_need(data, "dsc", "frame_doc"))}
+        return {"text": prompts.parse_position_prompt(data["dsc"], data["frame_doc"])}
     if kind == "parse_function":
-        name, usage = _need(data, "name", "usage")
-        return {"text": prompts.parse_function_prompt(name, usage, prompts.explain_all(_docs(data)))}
-    if kind == "parse_completion":
-        return {"text": prompts.parse_completion_prompt(*_need(data, "dsc", "ctxt"))}
-    raise DahliaInputError(f"kind: unknown prompt kind {kind!r}")
+        return {"text": prompts.parse_function_prompt(data["name"], data["usage"],
+                                                      prompts.explain_all(data["api_docs"]))}
+    return {"text": prompts.parse_completion_prompt(data["dsc"], data["ctxt"])}
 
 
 def _scene(task: str, seed: int):
@@ -127,6 +146,13 @@ def prompt_cases() -> list[Case]:
         Case("lmp-parse-completion", "parse_completion prompt", *lmp,
              {"kind": "parse_completion", "dsc": instruction, "ctxt": ctxt}),
     ]
+    planner = cases[0].input
+    for name, description, data in [
+            ("unknown-field", "a field the kind does not define", {**planner, "objects_seen": []}),
+            ("cot-not-a-boolean", "cot is true or false, not 1", {**planner, "cot": 1}),
+            ("objects-not-a-list", "objects is a list of names, not one text", {**planner, "objects": "a"}),
+            ("dsc-not-a-text", "an LMP query is a text", {"kind": "parse_obj_name", "dsc": ["a"], "ctxt": "a"})]:
+        cases.append(Case(f"error-{name}", f"out of domain: {description}", *DOMAIN_SPEC, data))
     return cases
 
 
@@ -307,7 +333,7 @@ def _words(rng, most: int) -> str:
 
 def generate_prompt(rng) -> dict:
     """A recorded prompt input with its free texts replaced by random ones (any text is a valid field)."""
-    data = dict(rng.choice(prompt_cases()).input)
+    data = dict(rng.choice([c for c in prompt_cases() if not c.case.startswith("error-")]).input)
     for name in ("instruction", "dsc", "ctxt", "usage"):
         if name in data:
             data[name] = _words(rng, 12)
@@ -338,6 +364,9 @@ def generate_episode(rng) -> dict:
 ERRORS = (DahliaInputError, KeyError, TypeError, ValueError, AttributeError)  # AttributeError: a non-text read as text
 SUITES = [
     Suite("dahlia.prompt", run_prompt, prompt_cases, ERRORS, generate=generate_prompt),
-    Suite("sandbox.verdict", run_verdict, verdict_cases, ERRORS, generate=generate_verdict),
-    Suite("dahlia.episode", run_episode, episode_cases, ERRORS, generate=generate_episode),
+    Suite("sandbox.verdict", run_verdict, verdict_cases, ERRORS, generate=generate_verdict,
+          fields=("action_names", "api", "budgets", "code", "transcript")),
+    Suite("dahlia.episode", run_episode, episode_cases, ERRORS, generate=generate_episode,
+          fields=("action_names", "api_docs", "config", "examples", "frame_doc", "instruction", "llm", "variant",
+                  "world")),
 ]

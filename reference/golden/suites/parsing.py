@@ -199,6 +199,9 @@ def report_cases() -> list[Case]:
         ("success-not-bool", "success must be true or false", '{"success": "yes", "residuals": []}'),
         ("bad-location", "a location must be three finite numbers",
          '{"success": false, "residuals": [{"object": "cup", "location": [1, 2], "action": "moved", "target": "box"}]}'),
+        ("location-beyond-a-double", "a 400-digit coordinate has no double to print: unreadable",
+         '{"success": false, "residuals": [{"object": "cup", "location": [1%s, 2, 3], "action": "moved", '
+         '"target": "box"}]}' % ("0" * 400)),
         ("empty-object-name", "object and action must be non-empty strings",
          '{"success": false, "residuals": [{"object": "", "location": [1, 2, 3], "action": "moved", "target": "box"}]}'),
     ])

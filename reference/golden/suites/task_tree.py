@@ -20,7 +20,7 @@ from reference.task_tree import (
     leftmost_path,
     order_by_agreement,
 )
-from reference.tree_json import node_ids, nodes_by_id, preorder, tree_from_json, tree_to_json
+from reference.tree_json import ids_of, node_at, node_ids, preorder, tree_from_json, tree_to_json
 
 RANDOM_CASES = 15
 
@@ -86,22 +86,22 @@ def run_execute(data: dict) -> dict:
     outcomes = data["outcomes"]
     if not isinstance(outcomes, dict):
         raise TaskTreeError("outcomes: expected an object keyed by node id")
-    known = nodes_by_id(root)
+    by_node: dict[int, bool] = {}
     for key in sorted(outcomes):
-        if key not in known or key == "":
+        node = node_at(root, key)
+        if node is None or node is root:
             raise TaskTreeError(f"outcomes[{key!r}]: no such node in the tree")
         if not isinstance(outcomes[key], bool):
             raise TaskTreeError(f"outcomes[{key!r}]: expected true or false, got {outcomes[key]!r}")
-    ids = node_ids(root)
+        by_node[id(node)] = outcomes[key]
 
     def run_subtask(node) -> bool:
-        node_id = ids[id(node)]
-        if node_id not in outcomes:
-            raise TaskTreeError(f"outcomes: no outcome for visited node {node_id!r} ({node.subtask})")
-        return outcomes[node_id]
+        if id(node) not in by_node:
+            raise TaskTreeError(f"outcomes: no outcome for visited node {ids_of([node])[0]!r} ({node.subtask})")
+        return by_node[id(node)]
 
     result = execute_loop(root, run_subtask)  # the same visits as the recursive form, on any size
-    return {"status": result.status.value, "visits": [ids[id(n)] for n in result.visits]}
+    return {"status": result.status.value, "visits": ids_of(result.visits)}
 
 
 # --------------------------------------------------------------------------- cases

@@ -8,13 +8,14 @@ the scripted LLM.
 
 from __future__ import annotations
 
-from reference.astar import SearchConfig, astar_search
+from reference.astar import SearchConfig, UnreadableSubtask, astar_search
 from reference.embedding import HashGramEmbedder
 from reference.expert import ExpertIndex, ExpertSegment
+from reference.golden.suites._transcript_domain import ASTAR_INPUT, EPISODE_INPUT, check_transcript_input
 from reference.golden.vectors import Case, Suite, with_domain_errors
 from reference.harness.transcripts import TranscriptError, TranscriptWorld, transcript_llm
-from reference.llm import LLMError
-from reference.tta import TTAConfig, run_tta
+from reference.llm import LLMError, LLMResponse
+from reference.tta import PLANNER_STYLES, TTAConfig, run_tta
 
 TOLERANCE = {"abs": 1e-9}
 EMBEDDERS = {"hashgram-v1": HashGramEmbedder}
@@ -32,28 +33,9 @@ def _index(data: dict) -> ExpertIndex:
         segments = [ExpertSegment(s["goal"], s["subtask"], tuple(s["actions"]), tuple(s["observations"]))
                     for s in data["expert"]]
         cost = data["config"]["costs"]
-        _check_costs(cost)
         return ExpertIndex(segments, EMBEDDERS[name](), cost["top_k"], cost["temperature"], cost["alpha"])
     except (KeyError, TypeError) as exc:
         raise TranscriptError(f"expert or config.costs: malformed ({exc})") from None
-
-
-def _check_costs(cost: dict) -> None:
-    """config.costs in the domain of costs.score: checked here, before a bad value fails deep in a search."""
-    def number(x) -> bool:
-        return type(x) in (int, float)  # not a bool
-    if not (type(cost["top_k"]) is int and cost["top_k"] >= 1):
-        raise TranscriptError(f"config.costs.top_k: expected an integer >= 1, got {cost['top_k']!r}")
-    if not (number(cost["temperature"]) and cost["temperature"] > 0):
-        raise TranscriptError(f"config.costs.temperature: expected a number > 0, got {cost['temperature']!r}")
-    if not (number(cost["alpha"]) and 0 <= cost["alpha"] <= 1):
-        raise TranscriptError(f"config.costs.alpha: expected a number in [0, 1], got {cost['alpha']!r}")
-
-
-def _texts(data: dict, *names: str) -> None:
-    for name in names:
-        if not isinstance(data[name], str):
-            raise TranscriptError(f"{name}: expected a string, got {type(data[name]).__name__}")
 
 
 def _search_config(config: dict) -> SearchConfig:
@@ -64,16 +46,19 @@ def _search_config(config: dict) -> SearchConfig:
 
 
 def run_astar(data: dict) -> dict:
-    _texts(data, "goal", "subtask")
-    result = astar_search(TranscriptWorld(data["world"]), transcript_llm(data["llm"]), _index(data), data["goal"],
-                          data["subtask"], 0, data["seed"], _search_config(data["config"]))
+    check_transcript_input(data, ASTAR_INPUT)
+    try:
+        result = astar_search(TranscriptWorld(data["world"]), transcript_llm(data["llm"]), _index(data), data["goal"],
+                              data["subtask"], 0, data["seed"], _search_config(data["config"]))
+    except UnreadableSubtask as exc:  # A3: the search is defined for a subtask the world can read
+        raise TranscriptError(f"world.done: the world cannot read the subtask ({exc})") from None
     return {"success": result.success, "actions": result.actions, "reason": result.reason, "tried": result.tried,
             "valid": result.valid, "expansions": result.expansions, "tries": result.tries,
             "final_state": result.state}
 
 
 def run_episode(data: dict) -> dict:
-    _texts(data, "goal")
+    check_transcript_input(data, EPISODE_INPUT)
     try:
         config = TTAConfig(tuple(data["config"]["styles"]), data["config"]["plan_temperature"],
                            data["config"]["alternatives"], tuple(data["config"]["failure_prone"]),
@@ -113,25 +98,50 @@ def _expert_subset(goal_text: str) -> list[dict]:
             for s in chosen]
 
 
-def _config(tta: TTAConfig) -> dict:
+def _default_costs() -> dict:
     from reference import costs, expert
 
-    return {**tta.as_dict(), "costs": {"top_k": expert.TOP_K, "temperature": costs.TEMPERATURE, "alpha": costs.ALPHA}}
+    return {"top_k": expert.TOP_K, "temperature": costs.TEMPERATURE, "alpha": costs.ALPHA}
 
 
-def _record(split: str, difficulty: str, index: int, whole_episode: bool):
+class _PlannerWithUnreadableSubtasks:
+    """The scripted LLM, but each plan answer gets one subtask the household world cannot read (its name is no
+    subtask of the vocabulary) at a random place: random episodes then hold `done` entries {"error": ...}."""
+
+    NAMES = ("Inspect", "Clean", "Wait")
+
+    def __init__(self, inner, rng) -> None:
+        self.inner, self.rng = inner, rng
+
+    def complete(self, request):
+        response = self.inner.complete(request)
+        if request.purpose != "plan":
+            return response
+        lines = response.texts[0].split("\n")
+        lines.insert(self.rng.randrange(len(lines) + 1), f"{self.rng.choice(self.NAMES)}(fridge)")
+        return LLMResponse(("\n".join(lines), *response.texts[1:]))
+
+
+def _record(split: str, difficulty: str, index: int, whole_episode: bool, tta: TTAConfig | None = None,
+            costs_config: dict | None = None, unreadable_rng=None):
+    """A case input recorded from the household world and the scripted LLM (``unreadable_rng``: plans get a
+    subtask the world cannot read, `_PlannerWithUnreadableSubtasks`)."""
     from llm_stub.household import ScriptedHouseholdLLM
     from reference.harness import household
     from reference.harness.transcripts import RecordingLLM, RecordingWorld
 
     record = household.task(split, difficulty, index)
     agent_world, start = household.agent_world(record)
-    tta = TTAConfig()
-    data = {"goal": record["goal_text"], "seed": 0, "embedding": "hashgram-v1", "config": _config(tta),
+    tta = tta or TTAConfig()
+    data = {"goal": record["goal_text"], "seed": 0, "embedding": "hashgram-v1",
+            "config": {**tta.as_dict(), "costs": costs_config or _default_costs()},
             "expert": _expert_subset(record["goal_text"])}
     index_ = _index(data)
     if whole_episode:
-        world, llm = RecordingWorld(agent_world, start), RecordingLLM(ScriptedHouseholdLLM())
+        model = ScriptedHouseholdLLM()
+        if unreadable_rng is not None:
+            model = _PlannerWithUnreadableSubtasks(model, unreadable_rng)
+        world, llm = RecordingWorld(agent_world, start), RecordingLLM(model)
         run_tta(data["goal"], world, start, llm, index_, 0, tta)
         return record, {**data, "llm": llm.calls, "world": world.transcript}
     # the first subtask of the first plan, searched from the start state
@@ -175,7 +185,16 @@ def recorded_with_domain_errors(cases):
         recorded = cases()
         base = recorded[-1].input
         search = {**base["config"]["search"], "candidates": 0}
-        return with_domain_errors(lambda: recorded, [
+        world = base["world"]
+        unreadable = {**world, "done": {key: {"error": "unreadable subtask"} for key in world["done"]}}
+        short = [{**call, "response": {"texts": call["response"]["texts"][:-1]}} if i == 0 else call
+                 for i, call in enumerate(base["llm"])]
+        no_total = {**world, "goal": {state: [0, 0] for state in world["observations"]}}
+        # A3: a search needs a subtask the world can read (in an episode such a node fails instead: G2)
+        searched = [("unreadable-subtask", "a world that cannot read the subtask", {**base, "world": unreadable})]
+        return with_domain_errors(lambda: recorded, searched * ("subtask" in base) + [
+            ("short-response", "a response holds its request's n texts", {**base, "llm": short}),
+            ("goal-total-zero", "a goal status is [satisfied, total] with total >= 1", {**base, "world": no_total}),
             ("zero-candidates", "the search needs k >= 1", {**base, "config": {**base["config"], "search": search}}),
             ("unrecorded-request", "a request the transcript does not hold", {**base, "llm": []}),
         ])()
@@ -192,12 +211,41 @@ def _random_task(rng) -> tuple[str, str, int]:
     return split, difficulty, rng.randrange(len(household.tasks(split, difficulty)))
 
 
+def _random_search_config(rng) -> SearchConfig:
+    return SearchConfig(candidates=rng.randint(1, 4), max_depth=rng.randint(1, 6), max_expansions=rng.randint(1, 10),
+                        future_samples=rng.randint(1, 3), temperature=rng.choice([0.0, 0.5, 0.8, 1.0]))
+
+
+def _random_costs(rng) -> dict:
+    return {"top_k": rng.randint(1, 10), "temperature": rng.choice([0.05, 0.1, 0.5, 1.0]),
+            "alpha": rng.choice([0.0, 0.25, 0.5, 0.75, 1.0])}
+
+
 def generate_search(rng) -> dict:
-    return _record(*_random_task(rng), whole_episode=False)[1]
+    """A random valid search: one of the toy edges (already done, open list empty, unparseable proposals, ...:
+    every reason of the loop) or a recorded household search, each under a random configuration."""
+    from reference.golden.suites._search_edges import EDGES, edge_input
+    from reference.harness.transcripts import RecordingLLM, RecordingWorld
+
+    costs_config = _random_costs(rng)
+    if rng.random() < 0.4:
+        edge = rng.choice(EDGES)
+        config = edge[4] if rng.random() < 0.5 else _random_search_config(rng)
+        return edge_input(edge, config, costs_config, RecordingWorld, RecordingLLM)
+    tta = TTAConfig(search=_random_search_config(rng))
+    return _record(*_random_task(rng), whole_episode=False, tta=tta, costs_config=costs_config)[1]
 
 
 def generate_episode(rng) -> dict:
-    return _record(*_random_task(rng), whole_episode=True)[1]
+    """A random valid episode: a recorded household task under a random configuration (styles, alternatives,
+    failure-prone types, search and costs)."""
+    styles = [s for s in PLANNER_STYLES if rng.random() < 0.7] or [rng.choice(PLANNER_STYLES)]
+    tta = TTAConfig(styles=tuple(styles), plan_temperature=rng.choice([0.0, 0.7, 1.0]),
+                    alternatives=rng.randint(0, 3),
+                    failure_prone=tuple(t for t in ("Acquire", "Place", "Open") if rng.random() < 0.5) or ("Acquire",),
+                    search=_random_search_config(rng))
+    return _record(*_random_task(rng), whole_episode=True, tta=tta, costs_config=_random_costs(rng),
+                   unreadable_rng=rng if rng.random() < 0.3 else None)[1]
 
 
 ERRORS = (TranscriptError, LLMError, KeyError, TypeError)
