@@ -218,11 +218,12 @@ def _sibling_subtask_taken(target: Node, subtask: str) -> bool:
 
 
 def subtask_type(subtask: str) -> str:
-    """The action type of a subtask: the text before its first '(', stripped (D5).
+    """The action type of a subtask: the text before its first '(', stripped of spaces and tabs (D5, L1).
 
-    ``subtask_type("Acquire(plate, fridge)") == "Acquire"``; a text without '(' is its own type.
+    ``subtask_type("Acquire(plate, fridge)") == "Acquire"``; a text without '(' is its own type. White space is
+    ASCII " " and "\t" as everywhere in the grammar: a no-break space is part of the type.
     """
-    return subtask.split("(", 1)[0].strip()
+    return subtask.split("(", 1)[0].strip(" \t")
 
 
 def leftmost_path(node: Node) -> list[str]:
@@ -369,7 +370,7 @@ def validate_plans(plans: object, where: str) -> None:
         if isinstance(plan, (str, bytes)) or not isinstance(plan, Sequence):
             raise TaskTreeError(f"{where}[{i}]: expected a list of subtasks, got {plan!r}")
         for j, subtask in enumerate(plan):
-            if not isinstance(subtask, str) or not subtask.strip():
+            if not isinstance(subtask, str) or not subtask.strip(" \t"):  # blank: spaces and tabs only (L1)
                 raise TaskTreeError(f"{where}[{i}][{j}]: a subtask must be a non-empty string, got {subtask!r}")
 
 
@@ -397,7 +398,7 @@ def validate_tree(root: Node) -> None:
             seen.add(id(child))
             if child.parent is not parent:
                 raise TaskTreeError(f"node {child.subtask!r} has a wrong parent pointer")
-            if not isinstance(child.subtask, str) or not child.subtask.strip():
+            if not isinstance(child.subtask, str) or not child.subtask.strip(" \t"):
                 raise TaskTreeError(f"a non-root node must carry a non-empty subtask, got {child.subtask!r}")
             stack.append(child)
             child = child.next_sibling

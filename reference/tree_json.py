@@ -36,7 +36,7 @@ def tree_from_json(data: object, where: str = "tree") -> Node:
                 raise TaskTreeError(f"{path}.subtask: the root must be null, got {subtask!r}")
             node = root
         else:
-            if not isinstance(subtask, str) or not subtask.strip():
+            if not isinstance(subtask, str) or not subtask.strip(" \t"):  # blank: spaces and tabs only (L1)
                 raise TaskTreeError(f"{path}.subtask: expected a non-empty string, got {subtask!r}")
             node = Node(subtask)
             add_child(parent, node)

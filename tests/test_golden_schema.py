@@ -73,7 +73,7 @@ def test_the_worked_javascript_port_passes_the_task_tree_suites(suite):
     proc = subprocess.run(["node", str(ROOT / "docs" / "examples" / "task_tree_port.mjs"), suite], input=stdin,
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0, proc.stderr
-    outputs = [json.loads(line) for line in proc.stdout.splitlines()]
+    outputs = [json.loads(line) for line in proc.stdout.split("\n") if line]  # lines end at LF only: U+2028 is text
     assert len(outputs) == len(docs)
     for doc, output in zip(docs, outputs):  # error messages are not part of the contract
         assert golden_tools.value_difference(doc["expected"], output, doc.get("tolerance")) is None, doc["case"]

@@ -8,9 +8,10 @@ class DomainError extends Error {}                 // an input outside the suite
 const check = (ok, message) => { if (!ok) throw new DomainError(message); };
 const checkPlans = (plans) => {
   check(Array.isArray(plans) && plans.every(Array.isArray), "plans: expected a list of lists");
-  for (const plan of plans) for (const s of plan) check(typeof s === "string" && s.trim() !== "", "a subtask must be a non-empty string");
+  for (const plan of plans) for (const s of plan) check(typeof s === "string" && strip(s) !== "", "a subtask must be a non-empty string");
 };
-const type = (subtask) => subtask.split("(")[0].trim();
+const strip = (t) => t.replace(/^[ \t]+|[ \t]+$/g, "");   // white space is " " and "\t" only (JS trim() is Unicode's)
+const type = (subtask) => strip(subtask.split("(")[0]);
 const isObject = (x) => x !== null && typeof x === "object" && !Array.isArray(x);
 const fields = (data, names) => {              // exactly these fields, as the reference requires
   check(isObject(data), "input: expected an object");
@@ -54,7 +55,7 @@ function withIds(tree, id = "", parent = null, out = []) {   // pre-order, ids o
   check(isObject(tree) && Array.isArray(tree.children) && "subtask" in tree && Object.keys(tree).length === 2,
         `tree ${id}: expected {"subtask", "children": [...]}`);
   check(parent !== null || tree.subtask === null, "the root must carry no subtask");
-  check(parent === null || (typeof tree.subtask === "string" && tree.subtask.trim() !== ""), "a subtask must be a non-empty string");
+  check(parent === null || (typeof tree.subtask === "string" && strip(tree.subtask) !== ""), "a subtask must be a non-empty string");
   const copy = { subtask: tree.subtask, children: [], id, parent };
   out.push(copy);
   tree.children.forEach((c, i) => copy.children.push(withIds(c, id === "" ? `${i}` : `${id}.${i}`, copy, out)[0]));

@@ -191,6 +191,15 @@ def report_cases() -> list[Case]:
         ("target-point", "a target given as [x, y, z] becomes its text form",
          '{"success": false, "residuals": [{"object": "cup", "location": [1, 2, 3], "action": "moved", '
          '"target": [0.5, 0.25, 0]}]}'),
+        ("target-point-ties-and-signs", "three decimals: ties to even, the sign of -0.0 and of what rounds to zero kept",
+         '{"success": false, "residuals": [{"object": "cup", "location": [1, 2, 3], "action": "moved", '
+         '"target": [0.0625, -0.0, -0.0001]}]}'),
+        ("target-point-exact-digits", "three decimals of the exact binary value: 0.1875 up, 2.0005 up, 1.0005 down",
+         '{"success": false, "residuals": [{"object": "cup", "location": [1, 2, 3], "action": "moved", '
+         '"target": [0.1875, 2.0005, 1.0005]}]}'),
+        ("target-point-huge", "no exponent: every integer digit of the double, then three decimals",
+         '{"success": false, "residuals": [{"object": "cup", "location": [1, 2, 3], "action": "moved", '
+         '"target": [1e300, -1.5e20, 0]}]}'),
         ("missing-residuals", "residuals may be left out", '{"success": true}'),
         ("no-object", "no JSON object: unreadable", "It worked."),
         ("two-objects", "from the first { to the last }: two objects are not one JSON text",

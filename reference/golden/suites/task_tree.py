@@ -158,6 +158,8 @@ def construct_cases() -> list[Case]:
         ("texts-compared-exactly", "whitespace and case variants are different subtasks",
          [["Acquire(plate, fridge)"], ["Acquire(plate,fridge)"], ["acquire(plate, fridge)"], ["Acquire(plate, fridge) "]]),
         ("unicode-subtasks", "non-ASCII texts merge by exact equality", [["Navigate(küche)", "Acquire(Teller, Kühlschrank)"], ["Navigate(küche)"]]),
+        ("unicode-space-is-a-text", "a subtask of a no-break space or U+3000 is not blank: white space is ASCII",
+         [["\u00a0"], ["\u3000", "\u2028"]]),
         ("deep-plan", "a 60-step plan gives a 60-deep chain", [[f"Step({i})" for i in range(60)]]),
         ("wide-root", "twelve one-step plans give twelve root children", [[f"Navigate(room_{i})"] for i in range(12)]),
     ]
@@ -227,6 +229,9 @@ def expand_cases() -> list[Case]:
         ("type-is-text-before-paren", "a type matches the text before the first parenthesis, stripped",
          _t(None, _t(" Acquire (cup, sink)"), _t("AcquireAll(cups)"), _t("Acquire")), ["Acquire"],
          {"0": [["Acquire(cup, table)"]], "2": [["Acquire(cup)"]]}),
+        ("type-white-space-is-ascii", "only spaces and tabs are stripped from a type: a no-break space stays",
+         _t(None, _t("\tAcquire (cup, sink)"), _t("\u00a0Acquire(cup, shelf)"), _t("Acquire\u3000(cup, box)")),
+         ["Acquire"], {"0": [["Acquire(cup, table)"]]}),
     ]
     cases = [Case("fig2-plate", "TTA* Fig. 2: the plate may also be in the cabinet or on the table",
                   *ALG2, _fig2_expansion_input())]
@@ -296,7 +301,8 @@ def execute_cases() -> list[Case]:
 
 OUT_OF_DOMAIN = {
     "task_tree.construct": [("subtask-not-a-string", "a subtask must be a string", {"plans": [["A()", 1]]}),
-                            ("blank-subtask", "a subtask must not be blank", {"plans": [["A()", " \t"]]})],
+                            ("blank-subtask", "a subtask must not be blank (spaces and tabs only)",
+                             {"plans": [["A()", " \t"]]})],
     "task_tree.trunk": [("plans-not-a-list", "plans are a list of lists", {"plans": "A()"})],
     "task_tree.expand": [("alternatives-for-a-non-target", "alternatives only for targets",
                           {"tree": _t(None, _t("Navigate(kitchen)")), "failure_prone_types": ["Acquire"],
