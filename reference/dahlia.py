@@ -218,11 +218,15 @@ class LMPs:
         Usually return a list of str or just one str that is chosen out from str2 according to str1,
         which performs as description. Possible to demand for wanted return format in str1.
         """
+        context = str(context)
         value = self._literal("parse_obj_name", self._ask("parse_obj_name",
-                                                          prompts.parse_obj_name_prompt(str(query), str(context))))
-        if isinstance(value, str) or (isinstance(value, list) and all(isinstance(v, str) for v in value)):
-            return value
-        raise LMPError(f"parse_obj_name: expected a str or a list of str, got {type(value).__name__}")
+                                                          prompts.parse_obj_name_prompt(str(query), context)))
+        if not (isinstance(value, str) or (isinstance(value, list) and all(isinstance(v, str) for v in value))):
+            raise LMPError(f"parse_obj_name: expected a str or a list of str, got {type(value).__name__}")
+        for name in [value] if isinstance(value, str) else value:  # Table II: names "chosen out from str2" (E7)
+            if not name or name not in context:
+                raise LMPError(f"parse_obj_name: {name!r} is not in the context")
+        return value
 
     def parse_position(self, query):
         """parse_position(query=str) -> list

@@ -56,7 +56,8 @@ class Report:
 
 
 def parse_report(text: str) -> Report:
-    """Read the first JSON object of the answer (a fenced block or bare) and check it against the schema."""
+    """Read the answer's text from its first ``{`` to its last ``}`` (a fenced block or bare) as one strict JSON
+    object and check it against the schema (docs/spec-notes.md, DAHLIA loop 22): two objects are unreadable."""
     if not isinstance(text, str):
         raise ReportError("the answer is not text")
     match = re.search(r"\{.*\}", text, flags=re.S)

@@ -260,7 +260,7 @@ def execute(root_node: Node, run_subtask: Callable[[Node], bool]) -> ExecutionRe
     ``run_subtask(node)`` is the paper's ``AStarExecute(node)``: it runs the
     node's subtask in the world and returns True on success. The root carries no
     subtask and is never run: execution starts at its first child, and a root
-    without children is SUCCESS with no visits (D1). The world is never rolled
+    without children is l.2's ``Execute(null)``: FAILURE with no visits (D1). The world is never rolled
     back: subtasks done before a backtrack stay done (D3).
 
     FindFallback is the next branch to the right (`find_fallback`). The climb to
@@ -292,9 +292,7 @@ def execute(root_node: Node, run_subtask: Callable[[Node], bool]) -> ExecutionRe
         fallback = find_fallback(node)  # l.14 (the paper: FindFallback(node.first_child); D2)
         return execute_node(fallback)  # l.15
 
-    if root_node.is_leaf:
-        return ExecutionResult(Status.SUCCESS, visits, outcomes)  # D1
-    status = execute_node(root_node.first_child)  # D1: the root itself is not run
+    status = execute_node(root_node.first_child)  # D1: the root itself is not run; no child is l.2's FAILURE
     return ExecutionResult(status, visits, outcomes)
 
 
@@ -335,9 +333,7 @@ def execute_loop(root_node: Node, run_subtask: Callable[[Node], bool]) -> Execut
     validate_tree(root_node)
     visits: list[Node] = []
     outcomes: list[bool] = []
-    node = root_node.first_child  # D1: the root itself is not run
-    if node is None:
-        return ExecutionResult(Status.SUCCESS, visits, outcomes)  # D1
+    node = root_node.first_child  # D1: the root itself is not run; with no child the loop ends at once: FAILURE
     while node is not None:  # l.2 (the loop's end): Execute(null) returns FAILURE
         succeeded = _run(run_subtask, node, visits, outcomes)  # l.4 status <- AStarExecute(node)
         if not succeeded:  # l.5

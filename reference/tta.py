@@ -12,7 +12,7 @@
        succeeds when the A* reaches the subtask's termination condition.
 
 With no subtask in any plan there is no tree to execute: the episode's status is FAILURE with no
-visits (G5), not Alg. 3's SUCCESS of an empty tree (D1).
+visits (G5), the verdict Alg. 3 gives an empty tree (D1).
 
 The world never rolls back (D3): each successful subtask leaves the world in its found state.
 """

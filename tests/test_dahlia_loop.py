@@ -190,13 +190,16 @@ def test_parse_function_answer_that_defines_nothing_is_a_name_error_with_the_pla
 
 
 def test_lmp_answers_are_checked_and_bad_ones_are_plan_errors():
-    code = "names = parse_obj_name('the blocks, as a list', 'objects')\nfor n in names:\n    put_first_on_second(n, 'green zone with obj_id 1')\n"
+    code = ("names = parse_obj_name('the blocks, as a list', 'objects = [small red block with obj_id 2]')\n"
+            "for n in names:\n    put_first_on_second(n, 'green zone with obj_id 1')\n")
     llm = FakeLLM(code_plan=[code], parse_obj_name=["['small red block with obj_id 2']"], report=[DONE])
     _, result = run(llm)
     assert result.episodes[0].status == "ok" and len(result.episodes[0].actions) == 1
-    llm = FakeLLM(code_plan=[code], parse_obj_name=["I think the red one"], report=[NOT_DONE])
-    _, result = run(llm, max_episodes=1)
-    assert result.episodes[0].error["type"] == "LMPError" and result.episodes[0].error["line"] == 1
+    for answer in ("I think the red one", "['small red block with obj_id 2', 'small red block with obj_id 7']",
+                   "''"):  # not a literal; a name that is not in the context (Table II: "chosen out from str2"; E7)
+        llm = FakeLLM(code_plan=[code], parse_obj_name=[answer], report=[NOT_DONE])
+        _, result = run(llm, max_episodes=1)
+        assert result.episodes[0].error["type"] == "LMPError" and result.episodes[0].error["line"] == 1, answer
 
 
 def test_unreadable_reporter_answer_is_a_failed_judgement_not_a_crash():

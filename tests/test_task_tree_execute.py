@@ -51,7 +51,7 @@ def test_success_iff_some_path_is_all_true_and_then_the_last_visit_is_its_leaf(c
     tree, outcomes = case
     root, ids, result = run(tree, outcomes)
     if root.is_leaf:
-        assert result.status is Status.SUCCESS and result.visits == []
+        assert result.status is Status.FAILURE and result.visits == []  # no path: none succeeds (D1)
         return
     leaves = all_true_leaves(root, ids, outcomes)
     assert (result.status is Status.SUCCESS) == bool(leaves)
@@ -101,9 +101,12 @@ def test_visits_are_preorder_skipping_failed_subtrees(case):
     assert result.visits == expected
 
 
-def test_empty_tree_succeeds_without_visits():
-    result = execute(construct([]), lambda node: (_ for _ in ()).throw(AssertionError("never called")))
-    assert result.status is Status.SUCCESS and result.visits == []
+def test_empty_tree_fails_without_visits():
+    """D1: Alg. 3 l.2, Execute(null) with the root's missing first child; the agent's verdict is the same (G5)."""
+    never = lambda node: (_ for _ in ()).throw(AssertionError("never called"))  # noqa: E731
+    for form in (execute, execute_loop):
+        result = form(construct([]), never)
+        assert result.status is Status.FAILURE and result.visits == []
 
 
 def test_fig2_backtracks_past_fridge_and_cabinet_and_keeps_completed_subtasks():

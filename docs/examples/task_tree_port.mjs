@@ -105,8 +105,7 @@ function execute(data) {                          // Alg. 3 in loop form (spec-n
     }
     return null;
   };
-  if (root.children.length === 0) return { status: "SUCCESS", visits };
-  for (let n = root.children[0]; n !== null;) {
+  for (let n = root.children[0] ?? null; n !== null;) {   // no child: FAILURE, Alg. 3 l.2 (spec-notes D1)
     check(n.id in outcomes, `no outcome for visited node ${n.id}`);
     visits.push(n.id);
     if (!outcomes[n.id]) { n = nextBranch(n); continue; }

@@ -245,12 +245,8 @@ def no_rerun(suite: str, data: dict, answer: dict) -> str | None:
 
 def success_iff_a_path_succeeds(suite: str, data: dict, answer: dict) -> str | None:
     root, walked, status = _walk(suite, data, answer)
-    if suite == "tta.episode" and root.first_child is None:
-        return None  # no plan at all is a failure, not Alg. 3's empty-tree success (spec-notes G5)
     outcome = {id(node): ok for _, node, ok in walked}
     if status == "SUCCESS":
-        if root.first_child is None:
-            return None
         last = walked[-1][1] if walked else None
         if last is None or not last.is_leaf:
             return "SUCCESS, but the last visit is no leaf"
@@ -260,9 +256,7 @@ def success_iff_a_path_succeeds(suite: str, data: dict, answer: dict) -> str | N
                 return f"SUCCESS, but {node.subtask!r} on the path to the last leaf did not succeed"
             node = node.parent
         return None
-    if root.first_child is None:
-        return "FAILURE on a tree with no subtask (it has nothing that could fail)"
-    for _, node in preorder(root):  # every root-to-leaf path must hold a node that ran and failed
+    for _, node in preorder(root):  # every root-to-leaf path holds a node that ran and failed (none: D1)
         if node.parent is not None and node.is_leaf:
             step = node
             while step.parent is not None and outcome.get(id(step)) is not False:

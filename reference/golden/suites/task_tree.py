@@ -248,7 +248,7 @@ def execute_cases() -> list[Case]:
     fig2_expanded = run_expand(_fig2_expansion_input())["tree"]
     two_level = _t(None, _t("A()", _t("B()", _t("C()")), _t("B2()")), _t("A2()", _t("D()")))
     hand = [
-        ("root-only", "an empty tree succeeds with no visits", _t(None), {}),
+        ("root-only", "an empty tree fails with no visits: Alg. 3 l.2, Execute(null) (D1)", _t(None), {}),
         ("single-success", "one subtask that succeeds", _t(None, _t("A()")), {"0": True}),
         ("single-failure", "one subtask that fails", _t(None, _t("A()")), {"0": False}),
         ("chain-all-succeed", "a chain runs top to bottom", _t(None, _chain("A()", "B()", "C()")),
