@@ -55,8 +55,12 @@ def normalise_subtask(name: str, arguments: str) -> str:
 
 def parse_plan(text: str) -> Parsed:
     """One subtask per line; blank lines are ignored, anything else that is not a subtask is rejected."""
+    return _plan_of_lines(lines_of(text))
+
+
+def _plan_of_lines(lines: list[str]) -> Parsed:
     out = Parsed()
-    for line in lines_of(text):
+    for line in lines:
         if is_blank(line):
             continue
         match = _SUBTASK.fullmatch(line)
@@ -76,7 +80,7 @@ def parse_alternatives(text: str) -> Parsed:
             block.append(line)
             continue
         if block:
-            plan = parse_plan("\n".join(block))
+            plan = _plan_of_lines(block)  # the block's lines as split: joining and splitting again would drop a second CR
             out.rejected += plan.rejected
             if plan.items:
                 out.items.append(plan.items)

@@ -112,6 +112,8 @@ def alternatives_cases() -> list[Case]:
         ("mixed-block", "a block keeps its subtasks and rejects the rest", "Option 1:\nAcquire(plate, cabinet)\nPlace(plate, sink)"),
         ("crlf-blocks", "\\r\\n line ends, blank \\r\\n lines separate", "A(x)\r\nB(y)\r\n\r\nC(z)\r\n"),
         ("no-blank-line", "without a blank line everything is one plan", "A(x)\nB(y)\nC(z)"),
+        ("one-cr-dropped", "a line ending in two CRs loses one: the other is a character of a rejected line",
+         "A(x)\r\r\n\r\r"),
         ("empty-text", "nothing, no plans", ""),
     ])
 
