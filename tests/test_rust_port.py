@@ -1,6 +1,6 @@
-"""The Rust port of the parse.* suites in docs/examples/rust_parse_port (standard library only, no crates) is
-built with cargo and passes `lhref golden conform --hostile` on every parse.* suite: the grammar of LLM text is
-portable to a language with none of Python's string functions or JSON reader.
+"""The Rust port of the parse.* suites and costs.score in docs/examples/rust_port (standard library only, no
+crates) is built with cargo and passes `lhref golden conform --hostile` on each: the grammar of LLM text and the
+cost terms are portable to a language with none of Python's string functions, JSON reader or exact sums.
 
 Skipped when cargo is absent, except when ``LHREF_REQUIRE_RUST=1`` (as .ci/run sets it): then it fails.
 """
@@ -19,8 +19,8 @@ import pytest
 from reference import golden
 
 ROOT = Path(__file__).resolve().parents[1]
-CRATE = ROOT / "docs" / "examples" / "rust_parse_port"
-SUITES = [name for name in golden.all_suites() if name.startswith("parse.")]
+CRATE = ROOT / "docs" / "examples" / "rust_port"
+SUITES = [name for name in golden.all_suites() if name.startswith("parse.")] + ["costs.score"]
 
 
 def cargo() -> str | None:
@@ -42,10 +42,10 @@ def port(tmp_path_factory) -> str:
     build = subprocess.run([command, "build", "--offline", "--release", "--locked", "--manifest-path",
                             str(CRATE / "Cargo.toml")], capture_output=True, text=True, env=env, timeout=900)
     assert build.returncode == 0, build.stderr
-    return str(target / "release" / "lhref-parse-port")
+    return str(target / "release" / "lhref-rust-port")
 
 
-def test_the_rust_port_conforms_on_every_parse_suite_with_hostile_inputs(port):
+def test_the_rust_port_conforms_on_its_suites_with_hostile_inputs(port):
     proc = subprocess.run([sys.executable, "-m", "reference", "golden", "conform", "--port", port, "--suites",
                            ",".join(SUITES), "--hostile", "--n", "200", "--json"], cwd=ROOT, capture_output=True,
                           text=True, timeout=900)

@@ -1,12 +1,15 @@
-//! A port of lhref's `parse.*` golden suites in Rust with the standard library only, written from
-//! fixtures/golden/README.md and docs/porting.md ("The grammar of LLM text", "Numbers and JSON").
+//! A port of lhref's `parse.*` and `costs.score` golden suites in Rust with the standard library only, written
+//! from fixtures/golden/README.md, docs/embedding.md and docs/porting.md ("The grammar of LLM text", "Numbers
+//! and JSON").
 //!
 //! It speaks the protocol of `lhref golden run SUITE`: started as `PROGRAM SUITE`, it reads one input object
 //! per line on stdin and writes one JSON answer per line, `{"error": ...}` for an input outside the domain.
-//! Check it with `lhref golden conform --port PROGRAM --suites parse.plan,... --hostile`.
+//! Check it with `lhref golden conform --port PROGRAM --suites parse.plan,...,costs.score --hostile`.
 
+mod costs;
 mod grammar;
 mod json;
+mod sha256;
 
 use grammar::{assertion, is_blank, keyword_line, lines_of, plan_line, script_line, strip, subtask};
 use json::{number, quote, Value};
@@ -211,7 +214,16 @@ fn answer(suite: &str, line: &[u8]) -> Answer {
     if reader.too_large {
         return Answer::OutOfDomain("a number too large for a double".into());
     }
-    if !matches!(data, Value::Object(_)) || !data.keys().iter().all(|k| *k == "text") {
+    if !matches!(data, Value::Object(_)) {
+        return Answer::OutOfDomain("expected an object".into());
+    }
+    if suite == "costs.score" {
+        return match costs::score(&data) {
+            Ok(json) => Answer::Result(json),
+            Err(message) => Answer::OutOfDomain(message),
+        };
+    }
+    if !data.keys().iter().all(|k| *k == "text") {
         return Answer::OutOfDomain("expected an object with the one field 'text'".into());
     }
     let Some(text) = data.get("text").and_then(Value::as_str) else {
@@ -227,8 +239,8 @@ fn answer(suite: &str, line: &[u8]) -> Answer {
     }
 }
 
-const SUITES: [&str; 6] = ["parse.plan", "parse.alternatives", "parse.action", "parse.future", "parse.script_plan",
-                           "parse.report"];
+const SUITES: [&str; 7] = ["parse.plan", "parse.alternatives", "parse.action", "parse.future", "parse.script_plan",
+                           "parse.report", "costs.score"];
 
 fn main() {
     let suite = std::env::args().last().unwrap_or_default();

@@ -1,13 +1,14 @@
 //! A small strict JSON reader and writer (RFC 8259), standard library only.
 //!
-//! Numbers are read as doubles (the parse.* suites hold no count). A lone
+//! A number keeps whether it was written as an integer, so that a count `8` is told from `8.0` (porting.md,
+//! "Numbers and JSON"). A lone
 //! surrogate escape (`"\ud800"`) is read as U+FFFD with `lone_surrogate` set: outside every suite's domain
 //! (spec-notes V1) at the top level, and what the reference cannot write when it reaches an answer.
 
 pub enum Value {
     Null,
     Bool(bool),
-    Number { value: f64 },
+    Number { value: f64, integral: bool }, // integral: written without fraction or exponent
     Str { text: String, lone_surrogate: bool },
     Array(Vec<Value>),
     Object(Vec<(String, Value)>), // in order; a repeated key: the last one counts (`get` searches from the end)
@@ -185,12 +186,12 @@ impl<'a> Reader<'a> {
                 return Err(format!("expecting digits at byte {}", self.at));
             }
         }
-        let text = std::str::from_utf8(&self.bytes[start..self.at]).unwrap().to_string();
+        let text = std::str::from_utf8(&self.bytes[start..self.at]).unwrap();
         let value: f64 = text.parse().map_err(|_| format!("bad number {}", text))?;
         if !value.is_finite() {
             self.too_large = true;
         }
-        Ok(Value::Number { value })
+        Ok(Value::Number { value, integral: !text.contains(['.', 'e', 'E']) })
     }
     fn hex4(&mut self) -> Result<u32, String> {
         let hex = self.bytes.get(self.at..self.at + 4).ok_or("a short \\u escape")?;
