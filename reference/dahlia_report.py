@@ -56,7 +56,8 @@ class Report:
 
 
 def parse_report(text: str) -> Report:
-    """Read the first JSON object of the answer (a fenced block or bare) and check it against the schema."""
+    """Read the answer's text from its first ``{`` to its last ``}`` (a fenced block or bare) as one strict JSON
+    object and check it against the schema (docs/spec-notes.md, DAHLIA loop 22): two objects are unreadable."""
     if not isinstance(text, str):
         raise ReportError("the answer is not text")
     match = re.search(r"\{.*\}", text, flags=re.S)
@@ -94,8 +95,17 @@ def _refuse_constant(name: str) -> None:
 
 
 def _point(value: object) -> bool:
-    return (isinstance(value, list) and len(value) == 3
-            and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value))
+    """Three finite numbers that fit a double (a 400-digit integer does not: it has no float to print)."""
+    return isinstance(value, list) and len(value) == 3 and all(_coordinate(v) for v in value)
+
+
+def _coordinate(value: object) -> bool:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return False
+    try:
+        return math.isfinite(float(value))
+    except OverflowError:
+        return False
 
 
 def render_feedback(episode: int, status: str, error: dict | None, verdict: Report) -> list[str]:

@@ -218,11 +218,12 @@ def _sibling_subtask_taken(target: Node, subtask: str) -> bool:
 
 
 def subtask_type(subtask: str) -> str:
-    """The action type of a subtask: the text before its first '(', stripped (D5).
+    """The action type of a subtask: the text before its first '(', stripped of spaces and tabs (D5, L1).
 
-    ``subtask_type("Acquire(plate, fridge)") == "Acquire"``; a text without '(' is its own type.
+    ``subtask_type("Acquire(plate, fridge)") == "Acquire"``; a text without '(' is its own type. White space is
+    ASCII " " and "\t" as everywhere in the grammar: a no-break space is part of the type.
     """
-    return subtask.split("(", 1)[0].strip()
+    return subtask.split("(", 1)[0].strip(" \t")
 
 
 def leftmost_path(node: Node) -> list[str]:
@@ -259,7 +260,7 @@ def execute(root_node: Node, run_subtask: Callable[[Node], bool]) -> ExecutionRe
     ``run_subtask(node)`` is the paper's ``AStarExecute(node)``: it runs the
     node's subtask in the world and returns True on success. The root carries no
     subtask and is never run: execution starts at its first child, and a root
-    without children is SUCCESS with no visits (D1). The world is never rolled
+    without children is l.2's ``Execute(null)``: FAILURE with no visits (D1). The world is never rolled
     back: subtasks done before a backtrack stay done (D3).
 
     FindFallback is the next branch to the right (`find_fallback`). The climb to
@@ -291,9 +292,7 @@ def execute(root_node: Node, run_subtask: Callable[[Node], bool]) -> ExecutionRe
         fallback = find_fallback(node)  # l.14 (the paper: FindFallback(node.first_child); D2)
         return execute_node(fallback)  # l.15
 
-    if root_node.is_leaf:
-        return ExecutionResult(Status.SUCCESS, visits, outcomes)  # D1
-    status = execute_node(root_node.first_child)  # D1: the root itself is not run
+    status = execute_node(root_node.first_child)  # D1: the root itself is not run; no child is l.2's FAILURE
     return ExecutionResult(status, visits, outcomes)
 
 
@@ -334,9 +333,7 @@ def execute_loop(root_node: Node, run_subtask: Callable[[Node], bool]) -> Execut
     validate_tree(root_node)
     visits: list[Node] = []
     outcomes: list[bool] = []
-    node = root_node.first_child  # D1: the root itself is not run
-    if node is None:
-        return ExecutionResult(Status.SUCCESS, visits, outcomes)  # D1
+    node = root_node.first_child  # D1: the root itself is not run; with no child the loop ends at once: FAILURE
     while node is not None:  # l.2 (the loop's end): Execute(null) returns FAILURE
         succeeded = _run(run_subtask, node, visits, outcomes)  # l.4 status <- AStarExecute(node)
         if not succeeded:  # l.5
@@ -369,7 +366,7 @@ def validate_plans(plans: object, where: str) -> None:
         if isinstance(plan, (str, bytes)) or not isinstance(plan, Sequence):
             raise TaskTreeError(f"{where}[{i}]: expected a list of subtasks, got {plan!r}")
         for j, subtask in enumerate(plan):
-            if not isinstance(subtask, str) or not subtask.strip():
+            if not isinstance(subtask, str) or not subtask.strip(" \t"):  # blank: spaces and tabs only (L1)
                 raise TaskTreeError(f"{where}[{i}][{j}]: a subtask must be a non-empty string, got {subtask!r}")
 
 
@@ -397,7 +394,7 @@ def validate_tree(root: Node) -> None:
             seen.add(id(child))
             if child.parent is not parent:
                 raise TaskTreeError(f"node {child.subtask!r} has a wrong parent pointer")
-            if not isinstance(child.subtask, str) or not child.subtask.strip():
+            if not isinstance(child.subtask, str) or not child.subtask.strip(" \t"):
                 raise TaskTreeError(f"a non-root node must carry a non-empty subtask, got {child.subtask!r}")
             stack.append(child)
             child = child.next_sibling

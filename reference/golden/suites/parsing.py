@@ -112,6 +112,8 @@ def alternatives_cases() -> list[Case]:
         ("mixed-block", "a block keeps its subtasks and rejects the rest", "Option 1:\nAcquire(plate, cabinet)\nPlace(plate, sink)"),
         ("crlf-blocks", "\\r\\n line ends, blank \\r\\n lines separate", "A(x)\r\nB(y)\r\n\r\nC(z)\r\n"),
         ("no-blank-line", "without a blank line everything is one plan", "A(x)\nB(y)\nC(z)"),
+        ("one-cr-dropped", "a line ending in two CRs loses one: the other is a character of a rejected line",
+         "A(x)\r\r\n\r\r"),
         ("empty-text", "nothing, no plans", ""),
     ])
 
@@ -191,6 +193,15 @@ def report_cases() -> list[Case]:
         ("target-point", "a target given as [x, y, z] becomes its text form",
          '{"success": false, "residuals": [{"object": "cup", "location": [1, 2, 3], "action": "moved", '
          '"target": [0.5, 0.25, 0]}]}'),
+        ("target-point-ties-and-signs", "three decimals: ties to even, the sign of -0.0 and of what rounds to zero kept",
+         '{"success": false, "residuals": [{"object": "cup", "location": [1, 2, 3], "action": "moved", '
+         '"target": [0.0625, -0.0, -0.0001]}]}'),
+        ("target-point-exact-digits", "three decimals of the exact binary value: 0.1875 up, 2.0005 up, 1.0005 down",
+         '{"success": false, "residuals": [{"object": "cup", "location": [1, 2, 3], "action": "moved", '
+         '"target": [0.1875, 2.0005, 1.0005]}]}'),
+        ("target-point-huge", "no exponent: every integer digit of the double, then three decimals",
+         '{"success": false, "residuals": [{"object": "cup", "location": [1, 2, 3], "action": "moved", '
+         '"target": [1e300, -1.5e20, 0]}]}'),
         ("missing-residuals", "residuals may be left out", '{"success": true}'),
         ("no-object", "no JSON object: unreadable", "It worked."),
         ("two-objects", "from the first { to the last }: two objects are not one JSON text",
@@ -199,6 +210,9 @@ def report_cases() -> list[Case]:
         ("success-not-bool", "success must be true or false", '{"success": "yes", "residuals": []}'),
         ("bad-location", "a location must be three finite numbers",
          '{"success": false, "residuals": [{"object": "cup", "location": [1, 2], "action": "moved", "target": "box"}]}'),
+        ("location-beyond-a-double", "a 400-digit coordinate has no double to print: unreadable",
+         '{"success": false, "residuals": [{"object": "cup", "location": [1%s, 2, 3], "action": "moved", '
+         '"target": "box"}]}' % ("0" * 400)),
         ("empty-object-name", "object and action must be non-empty strings",
          '{"success": false, "residuals": [{"object": "", "location": [1, 2, 3], "action": "moved", "target": "box"}]}'),
     ])

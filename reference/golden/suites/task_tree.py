@@ -20,7 +20,7 @@ from reference.task_tree import (
     leftmost_path,
     order_by_agreement,
 )
-from reference.tree_json import node_ids, nodes_by_id, preorder, tree_from_json, tree_to_json
+from reference.tree_json import ids_of, node_at, node_ids, preorder, tree_from_json, tree_to_json
 
 RANDOM_CASES = 15
 
@@ -86,22 +86,22 @@ def run_execute(data: dict) -> dict:
     outcomes = data["outcomes"]
     if not isinstance(outcomes, dict):
         raise TaskTreeError("outcomes: expected an object keyed by node id")
-    known = nodes_by_id(root)
+    by_node: dict[int, bool] = {}
     for key in sorted(outcomes):
-        if key not in known or key == "":
+        node = node_at(root, key)
+        if node is None or node is root:
             raise TaskTreeError(f"outcomes[{key!r}]: no such node in the tree")
         if not isinstance(outcomes[key], bool):
             raise TaskTreeError(f"outcomes[{key!r}]: expected true or false, got {outcomes[key]!r}")
-    ids = node_ids(root)
+        by_node[id(node)] = outcomes[key]
 
     def run_subtask(node) -> bool:
-        node_id = ids[id(node)]
-        if node_id not in outcomes:
-            raise TaskTreeError(f"outcomes: no outcome for visited node {node_id!r} ({node.subtask})")
-        return outcomes[node_id]
+        if id(node) not in by_node:
+            raise TaskTreeError(f"outcomes: no outcome for visited node {ids_of([node])[0]!r} ({node.subtask})")
+        return by_node[id(node)]
 
     result = execute_loop(root, run_subtask)  # the same visits as the recursive form, on any size
-    return {"status": result.status.value, "visits": [ids[id(n)] for n in result.visits]}
+    return {"status": result.status.value, "visits": ids_of(result.visits)}
 
 
 # --------------------------------------------------------------------------- cases
@@ -158,6 +158,8 @@ def construct_cases() -> list[Case]:
         ("texts-compared-exactly", "whitespace and case variants are different subtasks",
          [["Acquire(plate, fridge)"], ["Acquire(plate,fridge)"], ["acquire(plate, fridge)"], ["Acquire(plate, fridge) "]]),
         ("unicode-subtasks", "non-ASCII texts merge by exact equality", [["Navigate(küche)", "Acquire(Teller, Kühlschrank)"], ["Navigate(küche)"]]),
+        ("unicode-space-is-a-text", "a subtask of a no-break space or U+3000 is not blank: white space is ASCII",
+         [["\u00a0"], ["\u3000", "\u2028"]]),
         ("deep-plan", "a 60-step plan gives a 60-deep chain", [[f"Step({i})" for i in range(60)]]),
         ("wide-root", "twelve one-step plans give twelve root children", [[f"Navigate(room_{i})"] for i in range(12)]),
     ]
@@ -227,6 +229,9 @@ def expand_cases() -> list[Case]:
         ("type-is-text-before-paren", "a type matches the text before the first parenthesis, stripped",
          _t(None, _t(" Acquire (cup, sink)"), _t("AcquireAll(cups)"), _t("Acquire")), ["Acquire"],
          {"0": [["Acquire(cup, table)"]], "2": [["Acquire(cup)"]]}),
+        ("type-white-space-is-ascii", "only spaces and tabs are stripped from a type: a no-break space stays",
+         _t(None, _t("\tAcquire (cup, sink)"), _t("\u00a0Acquire(cup, shelf)"), _t("Acquire\u3000(cup, box)")),
+         ["Acquire"], {"0": [["Acquire(cup, table)"]]}),
     ]
     cases = [Case("fig2-plate", "TTA* Fig. 2: the plate may also be in the cabinet or on the table",
                   *ALG2, _fig2_expansion_input())]
@@ -243,7 +248,7 @@ def execute_cases() -> list[Case]:
     fig2_expanded = run_expand(_fig2_expansion_input())["tree"]
     two_level = _t(None, _t("A()", _t("B()", _t("C()")), _t("B2()")), _t("A2()", _t("D()")))
     hand = [
-        ("root-only", "an empty tree succeeds with no visits", _t(None), {}),
+        ("root-only", "an empty tree fails with no visits: Alg. 3 l.2, Execute(null) (D1)", _t(None), {}),
         ("single-success", "one subtask that succeeds", _t(None, _t("A()")), {"0": True}),
         ("single-failure", "one subtask that fails", _t(None, _t("A()")), {"0": False}),
         ("chain-all-succeed", "a chain runs top to bottom", _t(None, _chain("A()", "B()", "C()")),
@@ -296,7 +301,8 @@ def execute_cases() -> list[Case]:
 
 OUT_OF_DOMAIN = {
     "task_tree.construct": [("subtask-not-a-string", "a subtask must be a string", {"plans": [["A()", 1]]}),
-                            ("blank-subtask", "a subtask must not be blank", {"plans": [["A()", " \t"]]})],
+                            ("blank-subtask", "a subtask must not be blank (spaces and tabs only)",
+                             {"plans": [["A()", " \t"]]})],
     "task_tree.trunk": [("plans-not-a-list", "plans are a list of lists", {"plans": "A()"})],
     "task_tree.expand": [("alternatives-for-a-non-target", "alternatives only for targets",
                           {"tree": _t(None, _t("Navigate(kitchen)")), "failure_prone_types": ["Acquire"],
