@@ -160,6 +160,7 @@ class LocalServer:
 
 def _watch_parent(parent: int, stop: threading.Event) -> None:
     """Ends the child when its parent is gone (re-parented), so a killed parent leaves no server behind."""
+    signal.pthread_sigmask(signal.SIG_BLOCK, (signal.SIGINT, signal.SIGTERM, signal.SIGHUP))  # the main thread's
     while not stop.wait(0.5):
         if os.getppid() != parent:
             stop.set()

@@ -30,6 +30,7 @@ import base64
 import http.client
 import json
 import os
+import signal
 import socket
 import threading
 import time
@@ -208,6 +209,9 @@ class OpenAICompatLLM:
         done: dict = {}
 
         def run() -> None:
+            # Ctrl-C and SIGTERM go to the caller's thread, not to this one asleep in a read (the kernel
+            # hands a process's signal to any thread that does not block it).
+            signal.pthread_sigmask(signal.SIG_BLOCK, (signal.SIGINT, signal.SIGTERM))
             try:
                 with urllib.request.urlopen(req, timeout=self.timeout) as response:
                     done["answer"] = (response.status, _bounded_read(response))
@@ -222,7 +226,9 @@ class OpenAICompatLLM:
 
         worker = threading.Thread(target=run, daemon=True)
         worker.start()
-        worker.join(self.timeout)
+        deadline = time.monotonic() + self.timeout
+        while worker.is_alive() and time.monotonic() < deadline:
+            worker.join(min(0.25, max(0.0, deadline - time.monotonic())))  # in slices: Ctrl-C is answered within one
         if worker.is_alive():
             raise TimeoutError
         if "error" in done:

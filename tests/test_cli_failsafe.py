@@ -262,8 +262,23 @@ def start(*args, cwd=None) -> subprocess.Popen:
                             stderr=subprocess.PIPE, cwd=cwd or ROOT, env=env, preexec_fn=_as_a_foreground_command)
 
 
+def catches_sigint(pid: int) -> bool:
+    """Whether the process has its own SIGINT handler yet (Linux /proc: the SigCgt mask)."""
+    try:
+        status = Path(f"/proc/{pid}/status").read_text()
+    except OSError:
+        return False
+    caught = next(line for line in status.splitlines() if line.startswith("SigCgt:")).split()[1]
+    return bool(int(caught, 16) >> (signal.SIGINT - 1) & 1)
+
+
 def interrupt(proc: subprocess.Popen, after: float) -> tuple[int, str, float]:
-    """SIGINT after ``after`` seconds; (exit status, stderr, seconds from the signal to the exit)."""
+    """SIGINT ``after`` seconds after the interpreter is up; (exit status, stderr, seconds from the signal to
+    the exit). A signal before Python has installed its handler would end the process by SIGINT's default
+    action, which says nothing of lhref; on a loaded machine start-up alone can take seconds."""
+    deadline = time.monotonic() + 60
+    while not catches_sigint(proc.pid) and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.01)
     time.sleep(after)
     assert proc.poll() is None, "the command ended before the interrupt: make it longer"
     proc.send_signal(signal.SIGINT)
@@ -365,6 +380,55 @@ def test_ctrl_c_while_waiting_for_a_silent_server_leaves_the_render_folder_as_it
         status, err, _ = interrupt(start(*argv, "--render", render, "--llm", url, "--model", "m"), after=3.0)
     assert status == 130 and err.strip().splitlines()[-1] == "lhref: interrupted" and "Traceback" not in err
     assert snapshot(tmp_path) == before and sorted(p.name for p in tmp_path.iterdir()) == ["render"]
+
+
+# A Ctrl-C sent to the process lands on whichever of its threads the kernel picks: a library's (numpy's
+# BLAS threads) or one of ours. Python then runs its handler in the main thread only when that thread
+# next runs bytecode, so a main thread asleep in one long wait would answer only at the wait's end.
+# Each script below directs SIGINT at another thread (`pthread_kill`, as the kernel may) while the main
+# thread waits on a server or a port that never answers, and prints how long the interrupt took.
+POKED = """
+import signal, sys, threading, time
+sys.path.insert(0, {root!r})
+
+def poke():
+    time.sleep(1.0)
+    signal.pthread_kill(threading.get_ident(), signal.SIGINT)  # this thread takes it, not the main one
+
+threading.Thread(target=poke, daemon=True).start()
+start = time.monotonic()
+try:
+    {wait}
+except KeyboardInterrupt:
+    print(round(time.monotonic() - start, 2))
+    sys.exit(0)
+sys.exit(3)
+"""
+
+
+def _seconds_to_answer_a_poke(wait: str) -> float:
+    proc = subprocess.run([sys.executable, "-c", POKED.format(root=str(ROOT), wait=wait)], capture_output=True,
+                          text=True, timeout=120, preexec_fn=_as_a_foreground_command)
+    assert proc.returncode == 0, proc.stderr
+    return float(proc.stdout)
+
+
+def test_ctrl_c_landing_on_another_thread_ends_a_request_to_a_silent_server_at_once():
+    with socket.socket() as server:  # accepts the connection (backlog) and never answers
+        server.bind(("127.0.0.1", 0))
+        server.listen(8)
+        wait = ("from llm_stub.openai_compat import OpenAICompatLLM; from reference.llm import LLMRequest, chat; "
+                f"OpenAICompatLLM('http://127.0.0.1:{server.getsockname()[1]}', 'm', timeout=600, retries=0)"
+                ".complete(LLMRequest(chat('s', 'u'), 'plan', 1, 0.0, 0))")
+        assert _seconds_to_answer_a_poke(wait) < 5.0  # not the 600 s of the answer's deadline
+
+
+def test_ctrl_c_landing_on_another_thread_ends_a_wait_on_a_silent_port_at_once(tmp_path):
+    port = tmp_path / "silent.sh"
+    port.write_text("#!/bin/sh\nexec sleep 120\n")
+    port.chmod(0o755)
+    wait = f"from reference.golden.port import run_port; run_port([{str(port)!r}], 'costs.f', [b'{{}}'], 60)"
+    assert _seconds_to_answer_a_poke(wait) < 5.0  # not the port's 60 s answer timeout
 
 
 def test_a_replayed_recording_cannot_also_be_the_one_written(tmp_path):

@@ -252,7 +252,9 @@ def test_an_interrupted_conform_leaves_no_port_running(tmp_path, sig, status, sa
     script.chmod(0o755)
     proc = subprocess.Popen([sys.executable, "-m", "reference", "golden", "conform", "--port", str(script),
                              "--suites", "costs.f", "--n", "0", "--timeout", "60"], cwd=ROOT,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))  # as at a terminal:
+    # a shell starts a background job (`pytest &`) with SIGINT ignored, and Python keeps an inherited SIG_IGN
     deadline = time.monotonic() + 30
     while not (marker.exists() and running(argument)) and time.monotonic() < deadline:
         time.sleep(0.05)

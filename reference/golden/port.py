@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 SUITE_VARIABLE = "LHREF_GOLDEN_SUITE"
 MAX_ANSWER_BYTES = 64 << 20
+WAIT_SLICE = 0.25  # seconds: the longest wait before the main thread looks at a pending signal
 MAX_RESTARTS = 16
 STDERR_TAIL = 300  # characters of the port's stderr quoted with a crash
 
@@ -136,8 +137,10 @@ class _Reader:
                 if len(self.pending) > MAX_ANSWER_BYTES:
                     return answers, "too long"
                 left = deadline - time.monotonic()
-                if left <= 0 or not selector.select(left):
+                if left <= 0:
                     return answers, "hung"
+                if not selector.select(min(left, WAIT_SLICE)):  # in slices: Ctrl-C is answered within one
+                    continue
                 chunk = os.read(self.fd, 1 << 16)
                 if not chunk:
                     if self.pending.strip() and len(answers) < wanted:  # a last line without its line end counts
@@ -227,7 +230,12 @@ class Session:
 
 
 def _feed(stdin, lines: list[bytes], last: bool) -> None:
-    """Write the input lines, then close stdin if they are the ``last``; a program that stops reading ends the feed."""
+    """Write the input lines, then close stdin if they are the ``last``; a program that stops reading ends the feed.
+
+    Runs on its own thread, with Ctrl-C and SIGTERM blocked there: the kernel hands a signal sent to the
+    process to any thread that does not block it, and one handed to this thread, asleep in a write to a
+    port that does not read, would leave the main thread waiting out the whole answer timeout."""
+    signal.pthread_sigmask(signal.SIG_BLOCK, (signal.SIGINT, signal.SIGTERM))
     try:
         for line in lines:
             stdin.write(line + b"\n")

@@ -85,6 +85,9 @@ def ordered_map(function, items, workers: int):
     changed = threading.Condition()
 
     def work() -> None:
+        # Ctrl-C and SIGTERM go to the caller's thread, which answers them (the kernel hands a process's
+        # signal to any thread that does not block it).
+        signal.pthread_sigmask(signal.SIG_BLOCK, (signal.SIGINT, signal.SIGTERM))
         while True:
             with changed:
                 if state["stop"] or state["next"] >= len(items):
