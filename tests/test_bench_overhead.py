@@ -5,6 +5,8 @@ import os
 import subprocess
 import sys
 
+import pytest
+
 from reference.harness import profile_split
 from reference.harness.profile_split import split_seconds
 
@@ -27,7 +29,7 @@ def test_builtin_and_library_time_goes_to_their_callers_in_proportion():
         regex: (2, 2, 0.5, 1.0, {parse: (2, 2, 0.5, 1.0)}),
     }
     split = split_seconds(stats, PARTS, "other")
-    assert split == {"model": 0.0, "scoring": 2.0 + 1.5, "parsing": 1.0 + 1.5 + 0.5, "other": 0.0}
+    assert split == pytest.approx({"model": 0.0, "scoring": 2.0 + 1.5, "parsing": 1.0 + 1.5 + 0.5, "other": 0.0})
 
 
 def test_shared_project_files_pass_their_time_up_and_cycles_end():
@@ -40,8 +42,8 @@ def test_shared_project_files_pass_their_time_up_and_cycles_end():
         b: (1, 1, 0.1, 0.2, {a: (1, 1, 0.1, 0.2)}),
     }
     split = split_seconds(stats, PARTS, "other", shared=("reference/rng.py",))
-    assert split["model"] == 1.25 and split["other"] == 0.2
-    assert split_seconds(stats, PARTS, "other")["other"] == 0.45  # rng.py as its own file: not a named part
+    assert split["model"] == pytest.approx(1.25) and split["other"] == pytest.approx(0.2)
+    assert split_seconds(stats, PARTS, "other")["other"] == pytest.approx(0.45)  # rng.py alone: no named part
 
 
 def test_files_outside_the_project_or_in_its_virtual_environment_are_not_project_files():
