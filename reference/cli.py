@@ -68,14 +68,23 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def subcommands(parser: argparse.ArgumentParser) -> list[tuple[str, argparse.ArgumentParser]]:
+    """(name, parser) of each subcommand of ``parser``, in order; an alias, which shares its command's
+    parser, is left out."""
+    out: dict[int, tuple[str, argparse.ArgumentParser]] = {}
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for name, child in action.choices.items():
+                out.setdefault(id(child), (name, child))
+    return list(out.values())
+
+
 def _add_progress_flag(parser: argparse.ArgumentParser, top: bool = True) -> None:
     """``--progress`` on every command and subcommand, before or after the command's name."""
     parser.add_argument("--progress", action="store_true", default=False if top else argparse.SUPPRESS,
                         help="show progress and notes on stderr even when it is not a terminal (a log, a pipe)")
-    for action in parser._actions:
-        if isinstance(action, argparse._SubParsersAction):
-            for child in dict.fromkeys(action.choices.values()):  # an alias shares its command's parser
-                _add_progress_flag(child, top=False)
+    for _, child in subcommands(parser):
+        _add_progress_flag(child, top=False)
 
 
 _depth = 0  # main() nested inside main() (fixtures record/verify run commands in process)

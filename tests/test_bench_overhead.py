@@ -10,7 +10,7 @@ import pytest
 from reference.harness import profile_split
 from reference.harness.profile_split import split_seconds
 
-ROOT = profile_split._ROOT
+ROOT = profile_split.ROOT
 PARTS = (("model", ("llm_stub/",)), ("scoring", ("reference/costs.py",)), ("parsing", ("reference/parsing.py",)))
 
 

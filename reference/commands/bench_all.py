@@ -16,10 +16,11 @@ import sys
 import time
 from dataclasses import dataclass
 
+from reference.commands import CommandError
 from reference.harness import files, progress
+from reference.harness.profile_split import ROOT
 
 BEGIN, END = "<!-- bench all: begin (lhref bench all --quick --update docs/benchmarks.md) -->", "<!-- bench all: end -->"
-_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 QUICK_DAHLIA_SEEDS, FULL_DAHLIA_SEEDS = 2, 50
 
 
@@ -62,18 +63,14 @@ class Row:
                 "target": self.target, "at_most": self.at_most, "met": self.met}
 
 
-class BenchFailed(Exception):
-    pass
-
-
 def _lhref(*args: str) -> tuple[str, float]:
     """stdout and wall seconds of one `lhref` process (run from the project root)."""
     start = time.perf_counter()
-    proc = subprocess.run([sys.executable, "-m", "reference", *args], capture_output=True, text=True, cwd=_ROOT)
+    proc = subprocess.run([sys.executable, "-m", "reference", *args], capture_output=True, text=True, cwd=ROOT)
     seconds = time.perf_counter() - start
     if proc.returncode != 0:
         last = (proc.stderr.strip().splitlines() or ["no message"])[-1]
-        raise BenchFailed(f"`lhref {' '.join(args)}` exited {proc.returncode}: {last}")
+        raise CommandError(f"`lhref {' '.join(args)}` exited {proc.returncode}: {last}")
     return proc.stdout, seconds
 
 
@@ -84,9 +81,10 @@ def _json(*args: str) -> tuple[dict, float]:
 
 def overhead(quick: bool) -> list[Row]:
     result, _ = _json("bench", "overhead", "--tasks", "10" if quick else "30", "--json")
-    rows = [Row("overhead", "TTA* harness per LLM call", result["median_ms_per_llm_call"], "ms", 0.5),
-            Row("overhead", "scripted LLM per call", result["median_scripted_llm_ms_per_call"], "ms", 0.25)]
-    return rows
+    targets = result["targets_ms"]
+    return [Row("overhead", "TTA* harness per LLM call", result["median_ms_per_llm_call"], "ms", targets["harness"]),
+            Row("overhead", "scripted LLM per call", result["median_scripted_llm_ms_per_call"], "ms",
+                targets["scripted_llm"])]
 
 
 def world(quick: bool) -> list[Row]:
@@ -137,33 +135,21 @@ BENCHMARKS = (overhead, world, sandbox, put, table3, everyday)
 
 def command_paths() -> list[tuple[str, ...]]:
     """Every command's words: (), ("tta",), ("bench", "table1"), ..., in the parser's order."""
-    import argparse
+    from reference.cli import build_parser, subcommands
 
-    from reference.cli import build_parser
+    def walk(parser, path: tuple[str, ...]) -> list[tuple[str, ...]]:
+        return [path] + [p for name, child in subcommands(parser) for p in walk(child, (*path, name))]
 
-    paths: list[tuple[str, ...]] = []
-
-    def walk(parser: argparse.ArgumentParser, path: tuple[str, ...]) -> None:
-        paths.append(path)
-        for action in parser._actions:
-            if isinstance(action, argparse._SubParsersAction):
-                seen = set()
-                for name, child in action.choices.items():
-                    if id(child) not in seen:  # an alias shares its command's parser
-                        seen.add(id(child))
-                        walk(child, (*path, name))
-
-    walk(build_parser(), ())
-    return paths
+    return walk(build_parser(), ())
 
 
 def _commit() -> str:
     try:
-        proc = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=_ROOT,
+        proc = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=ROOT,
                               timeout=10)
         # the measured code only: the page this command rewrites does not make the figures another commit's
         dirty = subprocess.run(["git", "status", "--porcelain", "--", "reference", "worlds", "llm_stub", "fixtures",
-                                "pyproject.toml"], capture_output=True, text=True, cwd=_ROOT, timeout=10).stdout.strip()
+                                "pyproject.toml"], capture_output=True, text=True, cwd=ROOT, timeout=10).stdout.strip()
     except (OSError, subprocess.SubprocessError):
         return "unknown"
     commit = proc.stdout.strip() if proc.returncode == 0 else "unknown"
@@ -184,8 +170,6 @@ def markdown(rows: list[Row], commit: str, date: str, quick: bool, seconds: floa
 
 
 def update(path: str, table: str) -> None:
-    from reference.commands import CommandError
-
     text = files.read_text(path, "benchmarks page")
     if text.count(BEGIN) != 1 or text.count(END) != 1 or text.index(BEGIN) > text.index(END):
         raise CommandError(f"{path}: needs one line {BEGIN!r} and, after it, one line {END!r}")
@@ -195,18 +179,13 @@ def update(path: str, table: str) -> None:
 
 
 def _bench_all(args) -> int:
-    from reference.commands import CommandError
-
     if args.update:
         files.check_output_path(args.update, "benchmarks page")
     start = time.perf_counter()
     rows: list[Row] = []
     for i, benchmark in enumerate(BENCHMARKS):
         progress.counter(f"{benchmark.__name__} ({i + 1}/{len(BENCHMARKS)})")
-        try:
-            rows += benchmark(args.quick)
-        except BenchFailed as exc:
-            raise CommandError(str(exc)) from None
+        rows += benchmark(args.quick)
     progress.end_counter()
     seconds = time.perf_counter() - start
     commit, date = _commit(), datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d")

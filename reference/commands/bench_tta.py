@@ -52,8 +52,16 @@ class _TimedLLM:
             self.calls += 1
 
 
-def _overhead(args) -> int:
+def _episodes(records) -> list[tuple]:
+    """(goal, agent world, start state, scripted LLM) of each benchmark episode, made before any is timed
+    or profiled, so that neither pass counts building them."""
     from llm_stub.household import ScriptedHouseholdLLM
+    from reference.harness import household
+
+    return [(record["goal_text"], *household.agent_world(record), ScriptedHouseholdLLM()) for record in records]
+
+
+def _overhead(args) -> int:
     from reference.commands import CommandError
     from reference.harness import household
     from reference.tta import run_tta
@@ -64,11 +72,10 @@ def _overhead(args) -> int:
     index = household.expert_index()  # built once per run, outside the timed episodes
     records = [household.task("base", "hard", i) for i in range(args.tasks)]
     per_call, llm_share = [], []
-    for i, record in enumerate(records):
-        world, state = household.agent_world(record)
-        llm = _TimedLLM(ScriptedHouseholdLLM())
+    for i, (goal, world, state, model) in enumerate(_episodes(records)):
+        llm = _TimedLLM(model)
         start = time.perf_counter()
-        run_tta(record["goal_text"], world, state, llm, index, seed=0)
+        run_tta(goal, world, state, llm, index, seed=0)
         total = time.perf_counter() - start
         per_call.append((total - llm.seconds) / max(llm.calls, 1) * 1000.0)
         llm_share.append(llm.seconds / llm.calls * 1000.0 if llm.calls else 0.0)
@@ -94,15 +101,14 @@ def _overhead(args) -> int:
 
 def _split(records, index, median_ms: float) -> dict[str, float]:
     """The median harness time per call, shared among the parts in proportion to their profiled time."""
-    from llm_stub.household import ScriptedHouseholdLLM
-    from reference.harness import household
     from reference.harness.profile_split import profile, split_seconds
     from reference.tta import run_tta
 
+    fresh = _episodes(records)  # new worlds and models: the timed pass filled the others' caches
+
     def episodes():
-        for record in records:
-            world, state = household.agent_world(record)
-            run_tta(record["goal_text"], world, state, ScriptedHouseholdLLM(), index, seed=0)
+        for goal, world, state, model in fresh:
+            run_tta(goal, world, state, model, index, seed=0)
 
     seconds = split_seconds(profile(episodes).stats, PARTS, "other", SHARED)
     del seconds["scripted LLM"]

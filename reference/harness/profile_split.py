@@ -19,7 +19,7 @@ import os
 import pstats
 from collections.abc import Callable, Mapping, Sequence
 
-_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # the project's folder
 
 
 def project_file(filename: str) -> str | None:
@@ -27,9 +27,9 @@ def project_file(filename: str) -> str | None:
     if filename.startswith(("~", "<")):
         return None
     path = os.path.abspath(filename)
-    if not path.startswith(_ROOT + os.sep) or os.sep + ".venv" + os.sep in path[len(_ROOT):]:
+    if not path.startswith(ROOT + os.sep) or os.sep + ".venv" + os.sep in path[len(ROOT):]:
         return None
-    return os.path.relpath(path, _ROOT).replace(os.sep, "/")
+    return os.path.relpath(path, ROOT).replace(os.sep, "/")
 
 
 def part_of(relative: str, parts: Sequence[tuple[str, Sequence[str]]], default: str) -> str:
