@@ -11,7 +11,6 @@ import json
 import math
 import time
 
-from reference import metrics
 from reference.harness import progress
 
 TABLE1_METHODS = ("tta", "cot", "progprompt", "llm_mcts", "llm_mcts_oracle")
@@ -29,7 +28,7 @@ def _common(parser, seeds: int = 3) -> None:
     parser.add_argument("--workers", type=int, default=1,
                         help="worker processes, at most the CPU count (default 1; results do not depend on it)")
     parser.add_argument("--json", action="store_true", help='print {"rows": [...]}')
-    from reference.harness.llms import add_llm_arguments
+    from reference.harness.llm_flags import add_llm_arguments
     add_llm_arguments(parser)
 
 
@@ -72,7 +71,7 @@ def _check(args) -> None:
     from reference.harness.bounds import cap_workers
     args.workers = cap_workers(args.workers)
     from reference.harness import files
-    from reference.harness.llms import replay_input
+    from reference.harness.llm_flags import replay_input
     files.check_paths({"--record": getattr(args, "record", None), "--svg": getattr(args, "svg", None)},
                       replay_input(args.llm))
     if args.record and args.workers > 1:
@@ -155,6 +154,7 @@ def _jobs(methods, splits, seeds: int, limit: int | None) -> list[tuple]:
 
 def rows(jobs: list[tuple], results: list[dict], seeds: int) -> list[dict]:
     """One row per (method, split, difficulty): SR / GCR / Exec in % as mean and std over seeds, costs per task."""
+    from reference import metrics
     groups: dict[tuple, list[tuple]] = {}
     for job, result in zip(jobs, results):
         groups.setdefault(job[:3], []).append((job[4], result))
@@ -230,6 +230,7 @@ def _calibration(args) -> int:
 
 def brittleness(table: list[dict]) -> dict[str, float | None]:
     """Eq. 10 per method: SR_1 = Base simple, SR_i = Base hard."""
+    from reference import metrics
     sr = {(r["method"], r["difficulty"]): r["sr"] for r in table}
     out = {}
     for method in dict.fromkeys(r["method"] for r in table):
@@ -258,6 +259,7 @@ def _brittleness(args) -> int:
 
 def slope(xs: list[float], ys: list[float]) -> float:
     """Least-squares slope of ys on xs (growth per added goal)."""
+    from reference import metrics
     mx, my = metrics.mean(xs), metrics.mean(ys)
     den = math.fsum((x - mx) ** 2 for x in xs)
     return math.fsum((x - mx) * (y - my) for x, y in zip(xs, ys)) / den if den else 0.0

@@ -30,7 +30,7 @@ SEED = 0
 
 
 def register_bench(bench_sub) -> None:
-    from reference.harness.llms import add_llm_arguments
+    from reference.harness.llm_flags import add_llm_arguments
 
     p = bench_sub.add_parser("real", help="SR, parse rates, tokens and latency of any LLM endpoint on a few tasks",
                              description="A small fixed set of household (TTA*, CoT) and tabletop (DAHLIA) tasks "
@@ -156,7 +156,7 @@ def _bench_real(args) -> int:
         raise CommandError(f"--tasks must be 1-{len(TABLETOP_TASKS)}, got {args.tasks}")
     if args.concurrency < 1 or args.episodes < 1:
         raise CommandError("--concurrency and --episodes must be at least 1")
-    from reference.harness.llms import replay_input
+    from reference.harness.llm_flags import replay_input
     files.check_paths({"--record": args.record, "--log": args.log}, replay_input(args.llm))
     figures, log, records = run_bench(args, _backend(args))
     failure = first_failure(figures)

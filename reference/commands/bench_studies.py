@@ -14,11 +14,9 @@ from __future__ import annotations
 import json
 import math
 
-from reference import metrics
 from reference.commands import CommandError
 from reference.commands import bench_household as household_bench
 from reference.harness import files
-from reference.pictures.charts import line_chart
 
 BUDGET_METHODS = ("tta", "cot", "progprompt", "llm_mcts", "global_astar", "llm_mcts_oracle")
 SENSITIVITY_CORRELATIONS = ("independent", "episode")
@@ -71,6 +69,7 @@ def _llm_spec(args) -> tuple:
 
 
 def budget_rows(jobs: list[tuple], results: list[dict]) -> list[dict]:
+    from reference import metrics
     groups: dict[tuple, list[dict]] = {}
     for job, result in zip(jobs, results):
         groups.setdefault((job[0], job[5]), []).append(result)
@@ -99,6 +98,7 @@ def _budget(args) -> int:
 
 
 def _sensitivity(args) -> int:
+    from reference import metrics
     from llm_stub.household.error_model import HORIZON_GROWTH
     from reference.harness.bench_runner import METHODS
 
@@ -126,6 +126,7 @@ def _sensitivity(args) -> int:
 
 def budget_chart(rows: list[dict], title: str) -> str:
     """SR (%) against the budget on a log scale, one labelled line per method."""
+    from reference.pictures.charts import line_chart
     budgets = sorted({r["budget"] for r in rows})
     methods = list(dict.fromkeys(r["method"] for r in rows))
     sr = {(r["method"], r["budget"]): r["sr"] for r in rows}

@@ -22,7 +22,7 @@ from reference.commands import CommandError
 
 
 def register(sub) -> None:
-    from reference.harness.llms import add_llm_arguments
+    from reference.harness.llm_flags import add_llm_arguments
 
     parser = sub.add_parser("corpus", help="collect a real model's answers to recorded requests; their parse rates",
                             description="A corpus of real answers for every purpose, and the parse rate per purpose.")
@@ -68,7 +68,8 @@ def _load(paths) -> list:
 def _collect(args) -> int:
     from llm_stub.recorded import record_line
     from reference.harness import bounds, files
-    from reference.harness.llms import make_llm, replay_input
+    from reference.harness.llm_flags import replay_input
+    from reference.harness.llms import make_llm
     from reference.llm import LLMError
 
     if args.per_purpose < 1 or args.concurrency < 1:

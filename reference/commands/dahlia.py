@@ -11,13 +11,10 @@ import contextlib
 import json
 import sys
 
-from reference import dahlia
 from reference.commands import CommandError
-from reference.dahlia_examples import EXAMPLE_SEEDS
+from reference.dahlia_variants import MAX_EPISODES, VARIANTS
 from reference.harness import files, progress
-from reference.harness.llms import replay_input
-from reference.harness.tabletop import make_llm, run_episode, tabletop_env
-from reference.harness.transcripts import RecordingLLM
+from reference.harness.llm_flags import replay_input
 
 TABLE3 = ("A", "B", "C", "D", "E", "F", "G", "H", "I", "J")
 TABLE4 = ("G1", "G2", "G3", "G4", "G5", "G6", "G7", "G8", "G9", "G10")
@@ -32,7 +29,7 @@ PAPER = {
 
 
 def _add_llm_flags(parser) -> None:
-    from reference.harness.llms import add_llm_arguments
+    from reference.harness.llm_flags import add_llm_arguments
     add_llm_arguments(parser)
 
 
@@ -42,9 +39,9 @@ def register(subparsers) -> None:
                                             "reporter confirms success or the episode limit.")
     run.add_argument("--task", required=True, help="task label (required): A-J (seen) or G1-G10 (unseen)")
     run.add_argument("--seed", type=files.seed_arg, default=0, help="episode seed (default 0)")
-    run.add_argument("--variant", default="full", choices=sorted(dahlia.VARIANTS), help="framework (default full)")
-    run.add_argument("--max-episodes", type=files.int_arg, default=dahlia.Config.max_episodes,
-                     help=f"most planner/reporter episodes before giving up (default {dahlia.Config.max_episodes}; "
+    run.add_argument("--variant", default="full", choices=sorted(VARIANTS), help="framework (default full)")
+    run.add_argument("--max-episodes", type=files.int_arg, default=MAX_EPISODES,
+                     help=f"most planner/reporter episodes before giving up (default {MAX_EPISODES}; "
                           "open-loop variants run one)")
     _add_llm_flags(run)
     run.add_argument("--render", metavar="DIR", help="write before/after PNGs of every episode into DIR, built aside "
@@ -83,6 +80,9 @@ def register_bench(bench_subparsers) -> None:
 
 
 def _dahlia(args) -> int:
+    from reference import dahlia
+    from reference.harness.tabletop import make_llm, run_episode, tabletop_env
+    from reference.harness.transcripts import RecordingLLM
     if args.max_episodes < 1:
         raise CommandError(f"--max-episodes must be at least 1, got {args.max_episodes}")
     files.check_paths({"--record": args.record, "--trace": args.trace, "--html": args.html, "--render": args.render},
@@ -193,6 +193,7 @@ def episode_account(number: int, episode) -> list[str]:
 
 def bench_rates(tasks, variants, seeds: int, report=None, llm_factory=None) -> dict:
     """Success rate (%) per variant and task over seeds 0..seeds-1 (the scripted LLM unless llm_factory)."""
+    from reference.harness.tabletop import make_llm, run_episode
     rates: dict[str, dict[str, float]] = {}
     estimate = progress.Estimate(len(variants) * len(tasks) * seeds)
     for variant in variants:
@@ -221,6 +222,8 @@ def _split(spec: str, allowed, what: str) -> list[str]:
 
 
 def _bench(args) -> int:
+    from reference.dahlia_examples import EXAMPLE_SEEDS
+    from reference.harness.tabletop import make_llm
     if not 1 <= args.seeds <= EXAMPLE_SEEDS.start:
         raise CommandError(f"--seeds must be in 1..{EXAMPLE_SEEDS.start} (the in-context examples' scenes use the "
                            f"seeds above), got {args.seeds}")
@@ -260,6 +263,7 @@ CALIBRATION_GRID = (0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0)
 
 def _calibrate(args) -> int:
     """The calibration of docs/llm-stub.md, tabletop card: CaP on A-J only, one multiplier per family."""
+    from reference.harness.tabletop import tabletop_env
     if args.seeds < 1:
         raise CommandError(f"--seeds must be at least 1, got {args.seeds}")
     from llm_stub import tabletop as stub

@@ -12,12 +12,9 @@ from __future__ import annotations
 
 import json
 
-from reference import dahlia
 from reference.commands import CommandError
 from reference.commands.dahlia import BENCH_ORDER, TABLE3, TABLE4, _split, bench_rates
-from reference.dahlia_examples import EXAMPLE_SEEDS
 from reference.harness import files, progress
-from reference.harness.tabletop import TabletopWorld, plan_interface, tabletop_env
 
 TOLERANCE_GRID = (0.25, 0.5, 0.75, 1.0, 1.5)
 
@@ -54,26 +51,14 @@ def _common(parser, tasks, variant) -> None:
 
 
 def _seeds(n: int) -> None:
+    from reference.dahlia_examples import EXAMPLE_SEEDS
     if not 1 <= n <= EXAMPLE_SEEDS.start:
         raise CommandError(f"--seeds must be in 1..{EXAMPLE_SEEDS.start}, got {n}")
 
 
-class TruthWorld(TabletopWorld):
-    """The reporter's world, plus ground truth at every after-snapshot (for scoring the reporter only)."""
-
-    def __init__(self, env) -> None:
-        super().__init__(env)
-        self.truth: list[bool] = []
-        self.calls = 0
-
-    def images(self) -> tuple[str, ...]:
-        self.calls += 1
-        if self.calls % 2 == 0:
-            self.truth.append(self.env.success())
-        return super().images()
-
-
 def confusion(tasks, variant: str, seeds: int, tolerance: float | None = None) -> dict[str, dict[str, int]]:
+    from reference import dahlia
+    from reference.harness.tabletop import TruthWorld, plan_interface, tabletop_env
     from llm_stub.tabletop import ScriptedTabletopLLM
     from reference.llm import MeteredLLM
     table = {}

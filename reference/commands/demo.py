@@ -4,20 +4,8 @@ from __future__ import annotations
 
 import json
 
-from reference import fig2
 from reference.commands import CommandError
 from reference.harness import files
-from reference.task_tree import (
-    Status,
-    construct,
-    execute,
-    expand,
-    failure_prone_types,
-    find_failures,
-    leftmost_path,
-)
-from reference.pictures.tree import render_ascii, render_dot
-from reference.tree_json import node_ids, tree_to_json
 
 
 # A hard Base task on which the scripted LLM's first guess of where the wine glass is fails and the tree
@@ -36,7 +24,7 @@ def register(sub) -> None:
                     "(goal reached), GCR (share of goal conditions met), Exec (share of the actions sent to the world "
                     "that were executable), prompt chars (characters of every prompt sent).")
     parser.add_argument("--fig2", action="store_true", help="the Fig. 2 task-tree example alone (no world, no LLM)")
-    from reference.harness.llms import add_llm_arguments
+    from reference.harness.llm_flags import add_llm_arguments
     add_llm_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print the trace as one JSON object instead of text")
     parser.add_argument("--dot", metavar="FILE",
@@ -54,6 +42,7 @@ def _demo(args) -> int:
 
 
 def _episode(args) -> int:
+    from reference.pictures.tree import render_dot
     from llm_stub.household import ScriptedHouseholdLLM
     from reference.commands.tta import (account, check_outputs, describe, episode_trace, run_episode, write_tree_svg,
                                         write_viewer)
@@ -92,6 +81,10 @@ def _episode_label(node_id: str, node, order: dict) -> str:
 
 
 def _fig2(args) -> int:
+    from reference import fig2
+    from reference.pictures.tree import render_ascii, render_dot
+    from reference.task_tree import Status, construct, execute, expand, failure_prone_types, find_failures, leftmost_path
+    from reference.tree_json import node_ids, tree_to_json
     from reference.commands.tta import check_outputs
     check_outputs(args)
     root = construct(fig2.PLANS)  # Alg. 1

@@ -9,8 +9,6 @@ from pathlib import Path
 
 from reference import golden
 from reference.commands import CommandError
-from reference.golden import conform as golden_conform
-from reference.golden import tools as golden_tools
 from reference.golden.port import SUITE_VARIABLE, PortError
 from reference.harness import files, progress
 
@@ -128,6 +126,7 @@ def _suite(name: str) -> golden.Suite:
 
 
 def _run(args) -> int:
+    from reference.golden import tools as golden_tools
     suite = _suite(args.suite)
     if sys.stdin is None:  # started with its standard input closed (`<&-`)
         raise CommandError("golden run reads input objects on stdin, and stdin is closed; give it a file or a pipe")
@@ -140,6 +139,7 @@ def _run(args) -> int:
 
 
 def _gen(args) -> int:
+    from reference.golden import tools as golden_tools
     suite = _suite(args.suite)
     try:
         for data in golden_tools.generate(suite, args.n, args.seed):
@@ -150,6 +150,7 @@ def _gen(args) -> int:
 
 
 def _compare(args) -> int:
+    from reference.golden import tools as golden_tools
     suite = _suite(args.suite)
     # bounded reads: a file over the input cap (256 MiB) is refused before it is read, as every input is
     expected = files.read_bytes(args.expected, "file of expected outputs").split(b"\n")
@@ -162,6 +163,7 @@ def _compare(args) -> int:
 
 
 def _conform(args) -> int:
+    from reference.golden import conform as golden_conform
     try:
         argv = shlex.split(args.port)
     except ValueError as exc:

@@ -12,14 +12,6 @@ from pathlib import Path
 
 from reference.commands import CommandError
 from reference.harness import files, progress
-from worlds.household import GraphError, ScriptError, State
-from worlds.household.execute import run_lines
-from worlds.household.fixtures import (check_all, default_root, known_split, load_expert, load_tasks, split_names,
-                                       render_all, task_file)
-from worlds.household.generate import build_scene
-from worlds.household.oracle import OracleError, solve
-from worlds.household.script import parse_line, script_lines
-from worlds.household.tasks import task_world
 
 
 def register(subparsers) -> None:
@@ -87,6 +79,8 @@ def _read_json(path: str, what: str):
 
 
 def _parse_script(script_path: str, state, graph_path: str) -> list:
+    from worlds.household import ScriptError
+    from worlds.household.script import parse_line, script_lines
     text = files.read_text(script_path, "script")
     lines = []
     for number, raw in script_lines(text):
@@ -104,6 +98,8 @@ def _parse_script(script_path: str, state, graph_path: str) -> list:
 
 
 def _execute(graph_path: str, script_path: str, char_id, keep_going: bool) -> dict:
+    from worlds.household import GraphError, State
+    from worlds.household.execute import run_lines
     document = _read_json(graph_path, "graph")
     try:
         state = State.from_dict(document, char_id)
@@ -160,6 +156,7 @@ def cmd_exec(args) -> int:
 # --- stats / show / fixtures ------------------------------------------------------------------
 
 def _load(split: str, difficulty: str, root):
+    from worlds.household.fixtures import load_tasks, task_file
     try:
         return load_tasks(split, difficulty, root)
     except FileNotFoundError as exc:
@@ -170,6 +167,7 @@ def _load(split: str, difficulty: str, root):
 
 
 def _load_expert(root):
+    from worlds.household.fixtures import load_expert
     try:
         return load_expert(root)
     except FileNotFoundError as exc:
@@ -179,6 +177,8 @@ def _load_expert(root):
 
 
 def cmd_stats(args) -> int:
+    from worlds.household.fixtures import default_root, split_names
+    from worlds.household.oracle import OracleError, solve
     root = Path(args.fixtures) if args.fixtures else default_root()
     sizes, success = {}, {}
     loaded = {name: _load(*name, root) for name in split_names()}  # every file read before a line is printed
@@ -208,6 +208,7 @@ def cmd_stats(args) -> int:
 
 
 def _scene_summary(task: dict) -> list[str]:
+    from worlds.household.generate import build_scene
     document = build_scene(task)
     names = {n["id"]: n["class_name"] for n in document["nodes"]}
     lines = [f"apartment {task['apartment']}, character starts in the {task['start_room']}"]
@@ -220,6 +221,7 @@ def _scene_summary(task: dict) -> list[str]:
 
 def _task(args) -> dict:
     """The stored task named by --split/--difficulty/--task (and --fixtures), checked."""
+    from worlds.household.fixtures import default_root, known_split, split_names
     if not known_split(args.split, args.difficulty):
         raise CommandError(f"unknown split/difficulty {args.split}/{args.difficulty}; "
                            f"known: {', '.join(f'{s}/{d}' for s, d in split_names())}")
@@ -230,6 +232,8 @@ def _task(args) -> dict:
 
 
 def _task_world(task: dict):
+    from worlds.household import GraphError
+    from worlds.household.tasks import task_world
     try:
         return task_world(task)
     except (KeyError, TypeError, ValueError, GraphError) as exc:  # a hand-edited task record
@@ -251,6 +255,7 @@ def cmd_export(args) -> int:
 
 
 def cmd_show(args) -> int:
+    from worlds.household.oracle import OracleError, solve
     task = _task(args)
     world = _task_world(task)
     try:
@@ -275,6 +280,7 @@ def cmd_show(args) -> int:
 
 
 def cmd_fixtures(args) -> int:
+    from worlds.household.fixtures import check_all, default_root, render_all
     root = Path(args.fixtures) if args.fixtures else default_root()
     if args.check:
         differing = check_all(root)

@@ -10,12 +10,12 @@ from __future__ import annotations
 import contextlib
 import json
 
-from reference import dahlia
 from reference.commands import CommandError
 from reference.commands.table5 import CALVIN, FRANKA
 from reference.commands.dahlia import episode_account, plural
+from reference.dahlia_variants import MAX_EPISODES, VARIANTS
 from reference.harness import files
-from reference.harness.llms import replay_input
+from reference.harness.llm_flags import replay_input
 
 
 def register(subparsers) -> None:
@@ -33,10 +33,10 @@ def register(subparsers) -> None:
     run = sub.add_parser("run", help="run DAHLIA's planner/reporter loop on one subtask",
                          description="DAHLIA Sec. III on a kitchen subtask; ground truth is scored after the loop.")
     _common(run)
-    run.add_argument("--variant", default="full", choices=sorted(dahlia.VARIANTS), help="framework (default full)")
-    run.add_argument("--max-episodes", type=files.int_arg, default=dahlia.Config.max_episodes,
-                     help=f"most planner/reporter episodes before giving up (default {dahlia.Config.max_episodes})")
-    from reference.harness.llms import add_llm_arguments
+    run.add_argument("--variant", default="full", choices=sorted(VARIANTS), help="framework (default full)")
+    run.add_argument("--max-episodes", type=files.int_arg, default=MAX_EPISODES,
+                     help=f"most planner/reporter episodes before giving up (default {MAX_EPISODES})")
+    from reference.harness.llm_flags import add_llm_arguments
     add_llm_arguments(run)
     run.add_argument("--render", metavar="DIR", help="write before/after PNGs of every episode into DIR, built aside "
                                                    "and moved in when the run ends (default: none)")
@@ -79,6 +79,7 @@ def _scene(args) -> int:
 
 
 def _run(args) -> int:
+    from reference import dahlia
     from reference.harness.kitchen import kitchen_env, run_episode
     from reference.harness.tabletop import make_llm
     if args.max_episodes < 1:

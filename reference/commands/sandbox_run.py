@@ -13,7 +13,7 @@ import sys
 
 from reference.commands import CommandError
 from reference.harness import files
-from reference.sandbox import Budgets, run_plan
+from reference.sandbox.budgets import Budgets
 
 BUDGET_FIELDS = {f.name: f.type for f in dataclasses.fields(Budgets)}
 MAX_PLAN_BYTES = 1024 * 1024  # a plan is source code; a megabyte is far beyond any the planner writes
@@ -62,6 +62,7 @@ def parse_budgets(specs: list[str]) -> Budgets:
 
 
 def _sandbox_run(args) -> int:
+    from reference.sandbox.run import run_plan
     from reference.harness.tabletop import plan_interface, tabletop_env
     try:
         code = files.read_text(args.plan, "plan", limit=MAX_PLAN_BYTES)

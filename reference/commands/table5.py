@@ -30,7 +30,7 @@ def register_bench(bench_subparsers) -> None:
                     "scripted LLM, scored on the final state.")
     bench.add_argument("--seeds", type=int, default=50, help="seeds per subtask (default 50)")
     bench.add_argument("--tasks", default=",".join(CALVIN + FRANKA), help="comma-separated subtasks (default all)")
-    from reference.harness.llms import add_llm_arguments
+    from reference.harness.llm_flags import add_llm_arguments
     add_llm_arguments(bench)
     bench.add_argument("--json", action="store_true", help='print {"calvin": {task: {"planner_only": sr, "full": sr}}, '
                                                            '"franka_kitchen": {...}}')
@@ -82,7 +82,7 @@ def _table5(args) -> int:
     _check_seeds(args.seeds)
     tasks = _tasks(args.tasks)
     from reference.harness import files
-    from reference.harness.llms import replay_input
+    from reference.harness.llm_flags import replay_input
     files.check_paths({"--record": args.record, "--svg": args.svg}, replay_input(args.llm))
     from reference.harness.tabletop import make_llm
     make_llm(args.llm, args.model, None, args.api_key_env, args.llm_timeout,

@@ -23,7 +23,7 @@ def register(sub) -> None:
     parser.add_argument("--seed", type=files.seed_arg, default=0, help="episode seed, passed to every LLM request (default 0)")
     parser.add_argument("--embedding", default="hashgram-v1", choices=("hashgram-v1", "all-MiniLM-L6-v2"),
                         help="E(.) of the cost terms (default hashgram-v1; all-MiniLM-L6-v2 needs the 'embed' extra)")
-    from reference.harness.llms import add_llm_arguments
+    from reference.harness.llm_flags import add_llm_arguments
     add_llm_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     parser.add_argument("--trace", metavar="FILE",
@@ -60,7 +60,7 @@ def check_outputs(args) -> None:
     outputs = {flag: getattr(args, attr, None) for flag, attr in
                (("--record", "record"), ("--trace", "trace"), ("--svg", "svg"), ("--dot", "dot"),
                 ("--html", "html"))}
-    from reference.harness.llms import replay_input
+    from reference.harness.llm_flags import replay_input
     files.check_paths(outputs, replay_input(getattr(args, "llm", "")))
 
 

@@ -66,6 +66,21 @@ class TabletopWorld:
                 self.env.scene()["objects"], self.env.instruction, f"episode {episode}, {moment}"), encoding="utf-8")
 
 
+class TruthWorld(TabletopWorld):
+    """The reporter's world, plus ground truth at every after-snapshot (for scoring the reporter only)."""
+
+    def __init__(self, env) -> None:
+        super().__init__(env)
+        self.truth: list[bool] = []
+        self.calls = 0
+
+    def images(self) -> tuple[str, ...]:
+        self.calls += 1
+        if self.calls % 2 == 0:
+            self.truth.append(self.env.success())
+        return super().images()
+
+
 def api_callables(api) -> dict:
     """The plan-facing API: exactly the public methods of TabletopAPI (DAHLIA Table I)."""
     return {name: getattr(api, name) for name in sorted(dir(api)) if not name.startswith("_")

@@ -42,10 +42,24 @@ The package, one idea per module:
     llm_meter.py    `PlanLLMMeter`: the per-plan LLM budget of the LMPs
 """
 
-from reference.sandbox.budgets import Budgets
-from reference.sandbox.checker import METHODS, PlanRejected, check_plan, parse_quietly, undefined_names
-from reference.sandbox.llm_meter import PlanLLMMeter
-from reference.sandbox.run import STATUSES, SandboxResult, run_plan
+import importlib
 
-__all__ = ["Budgets", "METHODS", "PlanLLMMeter", "PlanRejected", "STATUSES", "SandboxResult", "check_plan",
-           "parse_quietly", "run_plan", "undefined_names"]
+# Each name is imported from its module on first use (PEP 562), so that reading `Budgets` (a command's
+# --help lists its fields) does not load the interpreter and the process layer.
+_HOME = {"Budgets": "budgets", "METHODS": "checker", "PlanRejected": "checker", "check_plan": "checker",
+         "parse_quietly": "checker", "undefined_names": "checker", "PlanLLMMeter": "llm_meter",
+         "STATUSES": "run", "SandboxResult": "run", "run_plan": "run"}
+
+__all__ = sorted(_HOME, key=str.lower)
+
+
+def __getattr__(name: str):
+    if name not in _HOME:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"{__name__}.{_HOME[name]}"), name)
+    globals()[name] = value  # later reads skip this function
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_HOME))

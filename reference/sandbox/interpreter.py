@@ -28,7 +28,7 @@ from reference.sandbox.calls import Calls, CapturedPrint, Provided
 from reference.sandbox.checker import EXCEPTIONS, METHODS, check_plan, plan_builtins
 from reference.sandbox.errors import MESSAGE_BYTES, Break, BudgetExceeded, Continue, PlanError, Return
 from reference.sandbox.expressions import Expressions
-from reference.sandbox.sizes import cut, text_bytes
+from reference.sandbox.sizes import cut
 from reference.sandbox.statements import Statements
 from reference.sandbox.values import PlanSet
 
