@@ -47,17 +47,13 @@ def test_regen_reproduces_the_committed_files_byte_for_byte(regenerated):
     assert tree_files(regenerated) == tree_files(GOLDEN)
 
 
-def test_regen_is_identical_under_any_hash_seed(tmp_path):
-    """Two other hash seeds, in processes of their own run side by side (the in-process regen above has a
-    third, random one)."""
-    runs = {seed: subprocess.Popen([sys.executable, "-m", "reference", "golden", "regen", "--out",
-                                    str(tmp_path / seed)], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                   text=True, env={**os.environ, "PYTHONHASHSEED": seed})
-            for seed in ("0", "4242")}
-    for seed, proc in runs.items():
-        _, err = proc.communicate(timeout=600)
-        assert proc.returncode == 0, err
-        assert tree_files(tmp_path / seed) == tree_files(GOLDEN), f"PYTHONHASHSEED={seed}"
+def test_regen_is_identical_under_any_hash_seed(hash_seed_regens):
+    """Two other hash seeds, each in a process of its own, run beside the suite (tests/hash_seed_regens_job.py;
+    the in-process regen above has a third, random one)."""
+    assert sorted(hash_seed_regens) == ["0", "4242"]
+    for seed, run in hash_seed_regens.items():
+        assert run["status"] == 0, run["err"]
+        assert tree_files(Path(run["folder"])) == tree_files(GOLDEN), f"PYTHONHASHSEED={seed}"
 
 
 @pytest.fixture(scope="module")

@@ -1,49 +1,31 @@
 """One TTA* episode and one DAHLIA episode end to end with a real model (SmolLM2-135M on llama.cpp's server).
 
-The server is started by the test (or passed in: `lhref local-llm run -- pytest -m real_llm`).
+The server is started for the episodes (or passed in: `lhref local-llm run -- pytest -m real_llm`).
 Each run is recorded with --record, then replayed with --llm replay: and must print the same bytes.
 What is asserted is the pipeline, not the score: every request was answered (and recorded), every
 answer was either parsed or rejected with a reason, and the episode ended with a result.
+
+The episodes run as commands in a job beside the rest of the suite, on the core pytest leaves idle
+(tests/real_llm_episodes_job.py, tests/beside.py); these tests wait for it and check what it wrote.
 """
 
 import json
-import os
-from types import SimpleNamespace
+from pathlib import Path
 
 import pytest
 
-from llm_stub.local_server import SMOLLM2_NAME, LocalServer
 from llm_stub.recorded import load_records
-from real_llm import require_real_llm
-from reference.commands.fixtures import _run
 from reference.harness.parse_audit import audit
 
 pytestmark = pytest.mark.real_llm
 
-TTA = ["tta", "--split", "base", "--difficulty", "simple", "--task", "0", "--json"]
-DAHLIA = ["dahlia", "--task", "A", "--seed", "0", "--max-episodes", "1", "--json"]
 
-
-@pytest.fixture(scope="module")
-def server():
-    """A server started here, or the one `lhref local-llm run -- pytest -m real_llm` passes in LHREF_LLM_URL."""
-    if os.environ.get("LHREF_LLM_URL"):
-        yield SimpleNamespace(base_url=os.environ["LHREF_LLM_URL"], name=os.environ.get("LHREF_LLM_MODEL", SMOLLM2_NAME))
-        return
-    require_real_llm()
-    with LocalServer() as running:
-        yield running
-
-
-def record_then_replay(server, argv, path):
-    status, out, err = _run([*argv, "--llm", f"openai:{server.base_url}", "--model", server.name,
-                             "--llm-timeout", "600", "--llm-text-only", "--record", str(path)])
-    assert status == 0, err
-    records = load_records(path)
-    replay_status, replayed, replay_err = _run([*argv, "--llm", f"replay:{path}"])
-    assert replay_status == 0, replay_err
-    assert replayed == out  # byte for byte
-    return json.loads(out), records
+def record_then_replay(episodes, name):
+    run = episodes[name]
+    assert run["record"]["status"] == 0, run["record"]["err"]
+    assert run["replay"]["status"] == 0, run["replay"]["err"]
+    assert run["replay"]["out"] == run["record"]["out"]  # byte for byte
+    return json.loads(run["record"]["out"]), load_records(Path(run["recording"]))
 
 
 def assert_every_answer_accounted_for(records):
@@ -54,8 +36,8 @@ def assert_every_answer_accounted_for(records):
     assert all(entry["reason"] and entry["reason"] != "unknown purpose" for entry in log)
 
 
-def test_a_tta_episode_with_the_real_model(server, tmp_path):
-    summary, records = record_then_replay(server, TTA, tmp_path / "tta.jsonl")
+def test_a_tta_episode_with_the_real_model(real_model_episodes):
+    summary, records = record_then_replay(real_model_episodes, "tta")
     assert len(records) == summary["llm_calls"] > 0  # every request answered and recorded
     assert {request.purpose for request, _ in records} >= {"plan"}
     assert_every_answer_accounted_for(records)
@@ -63,8 +45,8 @@ def test_a_tta_episode_with_the_real_model(server, tmp_path):
     assert summary["status"] and isinstance(summary["rejected_lines"], int)
 
 
-def test_a_dahlia_episode_with_the_real_model(server, tmp_path):
-    summary, records = record_then_replay(server, DAHLIA, tmp_path / "dahlia.jsonl")
+def test_a_dahlia_episode_with_the_real_model(real_model_episodes):
+    summary, records = record_then_replay(real_model_episodes, "dahlia")
     purposes = [request.purpose for request, _ in records]
     assert purposes[0] == "code_plan" and len(records) == summary["llm_calls"]
     assert_every_answer_accounted_for(records)

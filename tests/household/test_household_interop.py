@@ -30,8 +30,10 @@ def programs():
 
 
 @pytest.fixture(scope="module")
-def rows(programs):
-    return interop.compare(programs)
+def rows(interop_rows, programs):
+    """`interop.compare(programs)`, computed in a job beside the suite (tests/interop_rows_job.py)."""
+    assert interop_rows["programs"] == len(programs)
+    return interop_rows["rows"]
 
 
 def test_gold_program_verdicts_agree_with_evolving_graph(rows, capsys):
