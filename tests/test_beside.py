@@ -2,7 +2,6 @@
 jobs one at a time in the order the suite needs them; nothing a job started outlives it."""
 
 import json
-import os
 import textwrap
 import time
 from types import SimpleNamespace
