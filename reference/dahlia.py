@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import ast
 import builtins
-import json
 import re
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -27,6 +26,7 @@ from reference import dahlia_prompts as prompts
 from reference.dahlia_examples import CURRICULUM, POOL, Example
 from reference.dahlia_report import Report, ReportError, parse_report, render_feedback
 from reference.llm import LLM, LLMError, LLMRequest, Message, chat
+from reference.quoting import view_json
 from reference.rng import seeded_rng
 from reference.sandbox import Budgets, parse_quietly, run_plan, undefined_names
 from reference.sandbox.errors import MESSAGE_BYTES
@@ -319,7 +319,7 @@ def observation_text(view: dict) -> str:
     """An observation as the reporter reads it: the camera's description (its images come as image parts),
     then one JSON object per object that perception names, in obj_id order."""
     lines = [f"camera: {view['camera']}"] if view.get("camera") else []
-    lines += [json.dumps(o, sort_keys=True) for o in view.get("objects", ())]
+    lines += [view_json(o) for o in view.get("objects", ())]  # reference/quoting.py: no Python defaults
     return "\n".join(lines) or "(nothing visible)"
 
 

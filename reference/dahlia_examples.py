@@ -22,6 +22,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from reference.quoting import quote_list
+
 # Seeds of the example scenes; benchmarks use seeds 0..N-1 with N below this (reference/commands/dahlia.py).
 EXAMPLE_SEEDS = range(1_000_000, 1_001_000)
 
@@ -38,7 +40,7 @@ class Example:
     def render(self, cot: bool = True) -> str:
         """The example as the prompt shows it; ``cot=False`` drops the reasoning comments."""
         body = self.code if cot else strip_cot(self.code)
-        return f"objects = {list(self.objects)!r}\n# {self.instruction}\n{body.rstrip()}"
+        return f"objects = {quote_list(self.objects)}\n# {self.instruction}\n{body.rstrip()}"
 
 
 def strip_cot(code: str) -> str:

@@ -13,6 +13,8 @@ from __future__ import annotations
 import inspect
 from collections.abc import Callable, Mapping, Sequence
 
+from reference.quoting import quote_list
+
 RULE = "# " + "-" * 40
 
 # Appendix A, "Orientations in the Coordinate System".
@@ -96,8 +98,9 @@ def examples_block(examples: Sequence[tuple[str, str]]) -> str:
 
 
 def current_task(object_names: Sequence[str], instruction: str) -> str:
-    """The task the planner must solve, written as the examples are: the objects line, then the instruction."""
-    return f"objects = {list(object_names)!r}\n# {instruction}"
+    """The task the planner must solve, written as the examples are: the objects line (`quote_list`), then the
+    instruction."""
+    return f"objects = {quote_list(object_names)}\n# {instruction}"
 
 
 def feedback_block(feedback: Sequence[str]) -> str:
