@@ -22,6 +22,8 @@ import random
 import re
 from dataclasses import dataclass, field
 
+from reference.parsing import lines_of
+
 _REF = re.compile(r"([A-Za-z0-9_]+) \((\d+)\)")
 _ITEM = re.compile(r"^\s*([A-Za-z0-9_]+) \((\d+)\)(?: \[([A-Z_, ]+)\])?(?: (on|inside) ([A-Za-z0-9_]+) \((\d+)\))?")
 VIRTUAL_ID = 100000  # ids of things the agent only imagines (no real id is this large)
@@ -107,14 +109,17 @@ class Condition:
     state: str | None = None
 
 
-_CONDITION = re.compile(r"^(INSIDE|ON)\(\s*(\w+)\s*,\s*(\w+)\s*\)$|^STATE\(\s*(\w+)\s*,\s*(ON|OFF)\s*\)$")
+# LLM answers follow the ASCII grammar of docs/porting.md ("The grammar of LLM text"): lines at LF (one CR
+# dropped), white space is space and tab, `\w` is [A-Za-z0-9_] and `\d` is [0-9] (re.ASCII).
+_CONDITION = re.compile(r"^(INSIDE|ON)\([ \t]*(\w+)[ \t]*,[ \t]*(\w+)[ \t]*\)$"
+                        r"|^STATE\([ \t]*(\w+)[ \t]*,[ \t]*(ON|OFF)[ \t]*\)$", re.ASCII)
 
 
 def parse_conditions(text: str) -> list[Condition]:
     """``INSIDE(plate, dishwasher)`` / ``ON(mug, kitchen_table)`` / ``STATE(tv, ON)``, one per line."""
     out = []
-    for line in text.splitlines():
-        m = _CONDITION.match(line.strip())
+    for line in lines_of(text):
+        m = _CONDITION.match(line.strip(" \t"))
         if m and m.group(1):
             out.append(Condition(m.group(1), m.group(2), m.group(3)))
         elif m:
@@ -122,8 +127,8 @@ def parse_conditions(text: str) -> list[Condition]:
     return out
 
 
-_BELIEF = re.compile(r"^(\w+): (.*)$")
-_CHOICE = re.compile(r"^(inside|on|in) (\w+) (\d+(?:\.\d+)?)$")
+_BELIEF = re.compile(r"^(\w+): (.*)$", re.ASCII)
+_CHOICE = re.compile(r"^(inside|on|in) (\w+) (\d+(?:\.\d+)?)$", re.ASCII)
 
 
 @dataclass
@@ -142,15 +147,15 @@ def parse_belief(text: str) -> Belief:
     ``opens: dishwasher, fridge`` -> `Belief`."""
     out: dict[str, list] = {}
     opens: set = set()
-    for line in text.splitlines():
-        m = _BELIEF.match(line.strip())
+    for line in lines_of(text):
+        m = _BELIEF.match(line.strip(" \t"))
         if not m:
             continue
         if m.group(1) == "opens":
-            opens |= {w.strip() for w in m.group(2).split(",") if w.strip()}
+            opens |= {w.strip(" \t") for w in m.group(2).split(",") if w.strip(" \t")}
             continue
         for part in m.group(2).split(","):
-            c = _CHOICE.match(part.strip())
+            c = _CHOICE.match(part.strip(" \t"))
             if c and float(c.group(3)) > 0:
                 relation = {"inside": "INSIDE", "on": "ON", "in": "ROOM"}[c.group(1)]
                 out.setdefault(m.group(1), []).append((relation, c.group(2), float(c.group(3))))
