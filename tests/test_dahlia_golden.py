@@ -16,19 +16,24 @@ def cases(suite):
     return [json.loads(p.read_text(encoding="utf-8")) for p in sorted((GOLDEN / suite).glob("*.json"))]
 
 
+def results(suite):
+    """The cases whose expected value is a result (not an ``error-*`` case outside the domain)."""
+    return [doc for doc in cases(suite) if "error" not in doc["expected"]]
+
+
 @pytest.mark.parametrize("suite, minimum", [("dahlia.prompt", 8), ("sandbox.verdict", 12), ("dahlia.episode", 8)])
 def test_each_dahlia_suite_has_enough_cases(suite, minimum):
     assert len(cases(suite)) >= minimum
 
 
 def test_replayed_episodes_send_exactly_the_recorded_requests():
-    for doc in cases("dahlia.episode"):
+    for doc in results("dahlia.episode"):
         recorded = [{"purpose": e["purpose"], "sha256": e["sha256"]} for e in doc["input"]["llm"]]
         assert doc["expected"]["requests"] == recorded, doc["case"]
 
 
 def test_episode_vectors_cover_success_failure_repair_and_bad_output():
-    docs = {d["case"]: d["expected"] for d in cases("dahlia.episode")}
+    docs = {d["case"]: d["expected"] for d in results("dahlia.episode")}
     assert any(e["reported_success"] for e in docs.values()) and any(not e["reported_success"] for e in docs.values())
     assert any(len(e["episodes"]) > 1 for e in docs.values())
     assert docs["hostile-plan-then-helper"]["episodes"][0]["status"] == "rejected"

@@ -101,7 +101,8 @@ def doc_examples(pairs) -> str:
 
 
 def doc_current_task(names, instruction: str) -> str:
-    return "objects = " + repr(list(names)) + "\n# " + instruction
+    # The doc's quoted list is what Python's ascii() writes for a list of str: no Unicode table decides it.
+    return "objects = " + ascii(list(names)) + "\n# " + instruction
 
 
 def doc_observation(view: dict) -> str:
@@ -287,7 +288,7 @@ def digest(system: str, user: str) -> str:
 # The runs whose every request is a planner, parse_function or reporter call and whose plans raised no
 # error: their requests depend only on the case's input and the recorded code plans and helpers, so the doc
 # alone rebuilds them (an LMP called by a running plan, or an error message, would need the reference's run).
-PLAIN_RUNS = [c for c in golden("dahlia.episode")
+PLAIN_RUNS = [c for c in golden("dahlia.episode") if "error" not in c["expected"]
               if {r["purpose"] for r in c["expected"]["requests"]} <= {"code_plan", "parse_function", "report"}
               and all(e["error"] is None for e in c["expected"]["episodes"])]
 

@@ -10,7 +10,8 @@ import inspect
 
 from reference import dahlia, dahlia_prompts as prompts
 from reference.dahlia_examples import CURRICULUM
-from reference.golden.domain import BOOL, NUMBER, TEXT, Kind, ListOf, MapOf, Pair, check, one_of
+from reference.golden.domain import (BOOL, COUNT, INTEGER, NUMBER, POSITIVE, TEXT, Kind, ListOf, MapOf, Pair, check,
+                                     one_of)
 from reference.golden.vectors import DOMAIN_SPEC, Case, Suite
 from reference.sandbox import Budgets, run_plan
 from reference.golden.suites._dahlia_replay import (RecordingAPI, RecordingLLM, RecordingWorld, ReplayAPI,
@@ -146,6 +147,7 @@ def prompt_cases() -> list[Case]:
         Case("lmp-parse-completion", "parse_completion prompt", *lmp,
              {"kind": "parse_completion", "dsc": instruction, "ctxt": ctxt}),
     ]
+    cases += replanning_cases(cases[2].input) + quoting_cases() + white_space_cases()
     planner = cases[0].input
     for name, description, data in [
             ("unknown-field", "a field the kind does not define", {**planner, "objects_seen": []}),
@@ -153,6 +155,78 @@ def prompt_cases() -> list[Case]:
             ("objects-not-a-list", "objects is a list of names, not one text", {**planner, "objects": "a"}),
             ("dsc-not-a-text", "an LMP query is a text", {"kind": "parse_obj_name", "dsc": ["a"], "ctxt": "a"})]:
         cases.append(Case(f"error-{name}", f"out of domain: {description}", *DOMAIN_SPEC, data))
+    return cases
+
+
+def replanning_cases(replan: dict) -> list[Case]:
+    """When the two replanning sections appear in a planner prompt: the code section when `previous_code` is
+    not prompt white space only, the feedback section when `feedback` is not empty (docs/spec-notes.md P4)."""
+    spec = ("DAHLIA Sec. III-D", "structured feedback is provided to guide the generation of a revised plan in the "
+                                 "next episode")
+    only_code = {**replan, "feedback": []}
+    only_feedback = {k: v for k, v in replan.items() if k != "previous_code"}
+    blank_code = {**replan, "previous_code": " \t\u3000\n"}
+    return [Case("planner-previous-code-only", "a previous plan and no feedback: the code section alone", *spec,
+                 only_code),
+            Case("planner-feedback-only", "feedback and no previous plan: the feedback section alone", *spec,
+                 only_feedback),
+            Case("planner-previous-code-white-space-only", "a previous plan of prompt white space only has no "
+                 "section", *spec, blank_code)]
+
+
+def quoting_cases() -> list[Case]:
+    """The objects line's quoted names and the reporter's view JSON for every class of code point
+    (reference/quoting.py; docs/spec-notes.md P1, P2)."""
+    spec = ("DAHLIA Appendix A", "Current Task")
+    small = {"kind": "cap", "api_docs": {}, "examples": [], "instruction": "Stack the blocks."}
+    names = {
+        "ascii-quotes": ["it's", 'say "hi"', "both ' and \"", "back\\slash", ""],
+        "controls": ["tab\there", "line\nend", "cr\r", "nul\x00", "unit\x1f", "escape\x1b", "delete\x7f"],
+        "non-ascii": ["K\u00fcche", "next\x85line", "no\xa0break", "ideographic\u3000space", "line\u2028sep",
+                      "bom\ufeff", "grin\U0001f600", "max\U0010ffff"],
+    }
+    cases = [Case(f"objects-quoting-{name}", f"the objects line quotes {name.replace('-', ' ')} names", *spec,
+                  {**small, "objects": objects}) for name, objects in names.items()]
+    view_spec = ("DAHLIA Sec. III-D", "paired RGB-D observations")
+    report = {"kind": "reporter", "api_docs": {}, "examples": [], "instruction": "Stack the blocks.",
+              "code": "", "execution": "status no_code; 0 actions", "after": {"objects": []}}
+    escapes = {"name": "quote \" back \\ nl \n cr \r tab \t bs \b ff \f nul \x00 del \x7f K\u00fcche "
+                       "\u2028 \U0001f600", "Zeta": "upper case sorts first", "_": None, "alpha": True, "beta": False,
+               "\u00e9": "a key above U+007E sorts last"}
+    numbers = {"integers": [0, -7, 9007199254740993],
+               "floats": [0.25, 12.0, -0.0, 0.1, 0.0001, 1e-05, 123456789012345.6, 1e15, 1e16, 2.5e16, 5e-324,
+                          1.7976931348623157e308, -1.5e-07]}
+    return cases + [
+        Case("view-json-key-order-and-escapes", "the view JSON: keys by code point, ASCII escapes, surrogate pairs",
+             *view_spec, {**report, "before": {"camera": "top", "objects": [escapes]}}),
+        Case("view-json-numbers", "the view JSON: integers in every digit, floats as shortest round-trip decimals",
+             *view_spec, {**report, "before": {"objects": [numbers]}})]
+
+
+# Prompt white space (docs/porting.md, "Ends of texts"), one case per class, and code points that are not it.
+WHITE_SPACE_CLASSES = [
+    ("ascii", " \t\n\v\f\r"), ("information-separators", "\x1c\x1d\x1e\x1f"), ("latin-1", "\x85\xa0"),
+    ("unicode-spaces", "\u1680" + "".join(chr(c) for c in range(0x2000, 0x200B)) + "\u202f\u205f\u3000"),
+    ("line-and-paragraph-separators", "\u2028\u2029")]
+NOT_WHITE_SPACE = "\u200b\u180e\u2060\ufeff"  # zero-width and format characters: kept
+
+
+def white_space_cases() -> list[Case]:
+    spec = ("DAHLIA Table II", "Each performs a narrowly scoped transformation")
+    cases = [Case(f"prompt-white-space-{name}", f"a body's trailing {name.replace('-', ' ')} white space is cut",
+                  *spec, {"kind": "parse_obj_name", "dsc": "movable blocks" + chars, "ctxt": "objects" + chars})
+             for name, chars in WHITE_SPACE_CLASSES]
+    cases.append(Case("prompt-white-space-not-zero-width", "zero-width and format characters are not white space",
+                      *spec, {"kind": "parse_obj_name", "dsc": "movable blocks" + NOT_WHITE_SPACE + " ",
+                              "ctxt": "objects"}))
+    line_ends = "f(x) -> int\nnl\r\ncrlf\rcr\vvt\fff\x1cfs\x1dgs\x1ers\x85nel\u2028ls\u2029ps\x1fus-kept\n"
+    cases.append(Case("api-doc-line-ends", "a docstring is split at every docstring line end, U+001F is none",
+                      *spec, {"kind": "parse_function", "name": "g", "usage": "g(1)", "api_docs": {"f": line_ends}}))
+    usage = "\n".join(f"x{i:03d} = g(x{i - 1:03d})  # K\u00fcche" for i in range(1, 200))[:2001]
+    cases += [Case(f"lmp-parse-function-usage-{len(u)}", f"a usage of {len(u)} characters is inserted whole (the "
+                   "2,000-character cut is the episode's)", *spec,
+                   {"kind": "parse_function", "name": "g", "usage": u, "api_docs": {}})
+              for u in (usage[:1999], usage[:2000], usage)]
     return cases
 
 
@@ -229,15 +303,16 @@ def verdict_cases() -> list[Case]:
 # --------------------------------------------------------------------------- dahlia.episode
 
 
+# The loop's settings, field by field: integers as written (`8`, `-0`; not `8.0` or `8e0`), booleans as booleans
+# (docs/spec-notes.md P6).
+VARIANT = {"name": TEXT, "closed_loop": BOOL, "ordered": BOOL, "cot": BOOL, "style": TEXT, "lmps?": ListOf(TEXT)}
+CONFIG = {"max_episodes": POSITIVE, "function_depth": COUNT, "seed": INTEGER}
+
+
 def _variant(data) -> dahlia.Variant:
-    if not isinstance(data, dict):
-        raise DahliaInputError("variant: expected an object")
-    try:
-        lmps = tuple(str(n) for n in data.get("lmps", dahlia.Variant.lmps))
-        return dahlia.Variant(str(data["name"]), bool(data["closed_loop"]), bool(data["ordered"]), bool(data["cot"]),
-                              str(data["style"]), lmps)
-    except KeyError as exc:
-        raise DahliaInputError(f"variant: missing field {exc}") from None
+    check(data, VARIANT, "variant")
+    lmps = tuple(data.get("lmps", dahlia.Variant.lmps))
+    return dahlia.Variant(data["name"], data["closed_loop"], data["ordered"], data["cot"], data["style"], lmps)
 
 
 def run_episode(data: dict) -> dict:
@@ -248,8 +323,9 @@ def run_episode(data: dict) -> dict:
     interface = dahlia.PlanInterface(api.callables(), frozenset(_need(data, "action_names")[0]), api.error_types(),
                                      str(data.get("frame_doc", "")))
     replay_llm = ReplayLLM(llm)
-    cfg = dahlia.Config(max_episodes=int(config["max_episodes"]), function_depth=int(config["function_depth"]),
-                        seed=int(config["seed"]))
+    check(config, CONFIG, "config")
+    cfg = dahlia.Config(max_episodes=config["max_episodes"], function_depth=config["function_depth"],
+                        seed=config["seed"])
     result = dahlia.run_dahlia(ReplayWorld(instruction, world["object_names"], world["views"],
                                                        world.get("images", [])), interface, replay_llm,
                                _variant(variant), cfg, arranged=[(str(t), str(x)) for t, x in examples])
@@ -286,6 +362,11 @@ BAD_OUTPUT_RUNS = [
                     "'orange zone with obj_id 1')\n```"]}),
     ("unreadable-reporter", "an unreadable reporter answer means another episode", "H", 0,
      {"report": ["The blocks look fine, I think."]}),
+    # parse_function's usage: the plan's lines that call the helper, cut to 2,000 code points (not bytes: `ü`)
+    ("usage-cut-at-2000", "a helper called on lines of over 2,000 characters: the usage is cut", "A", 2,
+     {"code_plan": ["".join(f"# stack_blocks(blocks, zone) {i:02d}: the K\u00fcche blocks go on the orange zone, "
+                            "one by one, smallest first\n" for i in range(25))
+                    + "stack_blocks([n for n in get_obj_names() if ' block ' in n], 'orange zone with obj_id 1')\n"]}),
 ]
 
 
@@ -319,6 +400,17 @@ def episode_cases() -> list[Case]:
     cases += [Case(case, description, "DAHLIA Sec. III-D", "such errors manifest as additional planning iterations "
                    "rather than unsafe control behavior", _record(task, seed, dahlia.FULL, _Scripted(answers)))
               for case, description, task, seed, answers in BAD_OUTPUT_RUNS]
+    base = cases[0].input
+    for name, description, field, value in [
+            ("max-episodes-written-5.0", "an integer field is an integer as written, not 5.0", "config",
+             {**base["config"], "max_episodes": 5.0}),
+            ("max-episodes-zero", "a run has at least one episode", "config", {**base["config"], "max_episodes": 0}),
+            ("function-depth-negative", "the helper depth is an integer >= 0", "config",
+             {**base["config"], "function_depth": -1}),
+            ("seed-a-text", "the seed is an integer", "config", {**base["config"], "seed": "0"}),
+            ("closed-loop-not-a-boolean", "closed_loop is true or false, not 1", "variant",
+             {**base["variant"], "closed_loop": 1})]:
+        cases.append(Case(f"error-{name}", f"out of domain: {description}", *DOMAIN_SPEC, {**base, field: value}))
     return cases
 
 
