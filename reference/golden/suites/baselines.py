@@ -21,7 +21,7 @@ from reference.harness.belief_transcripts import TranscriptSimulator
 from reference.golden.domain import INTEGER, TEXT, check
 from reference.golden.suites._transcript_domain import check_transcripts
 from reference.harness.transcripts import TranscriptError, TranscriptWorld, transcript_llm
-from reference.llm import LLMError
+from reference.llm import LLMError, LLMResponse
 
 TOLERANCE = {"abs": 1e-9}
 METHODS = {
@@ -60,8 +60,10 @@ def runner(method: str):
     return run_case
 
 
-def record(method: str, split: str, difficulty: str, index: int) -> tuple[dict, dict]:
-    """One episode of ``method`` on a household task with the scripted LLM, as a case input."""
+def record(method: str, split: str, difficulty: str, index: int, config=None, budget: Budget | None = None,
+           garble_rng=None) -> tuple[dict, dict]:
+    """One episode of ``method`` on a household task with the scripted LLM, as a case input (``config`` and
+    ``budget``: the method's defaults unless given; ``garble_rng``: some answers unreadable, `_Garbled`)."""
     from llm_stub.household import ScriptedHouseholdLLM
     from reference.harness import household
     from reference.harness.belief_transcripts import RecordingSimulator
@@ -71,8 +73,9 @@ def record(method: str, split: str, difficulty: str, index: int) -> tuple[dict, 
     run, config_type, _ = METHODS[method]
     task_record = household.task(split, difficulty, index)
     agent_world, start = household.agent_world(task_record)
-    world, llm = RecordingWorld(agent_world, start), RecordingLLM(ScriptedHouseholdLLM())
-    config, budget = config_type(), Budget()
+    model = ScriptedHouseholdLLM() if garble_rng is None else _Garbled(ScriptedHouseholdLLM(), garble_rng)
+    world, llm = RecordingWorld(agent_world, start), RecordingLLM(model)
+    config, budget = config or config_type(), budget or Budget()
     simulator = RecordingSimulator(BeliefSimulator()) if method in SIMULATED else None
     run(task_record["goal_text"], world, start, llm, 0, config, budget, **({"simulator": simulator} if simulator else {}))
     data = {"goal": task_record["goal_text"], "seed": 0, "config": config.as_dict(), "budget": budget.as_dict(),
@@ -93,13 +96,56 @@ def cases(method: str):
     return make
 
 
+class _Garbled:
+    """The scripted LLM, but each answer is, with probability 1/3, prose no parser reads: plans with no script
+    line, no proposal, no goal condition, no belief. Random episodes then end for the reasons a model's bad
+    output causes (nothing proposed, the goal judged done on no condition, plans that finish at once)."""
+
+    TEXT = "I am not sure what to do here."
+
+    def __init__(self, inner, rng) -> None:
+        self.inner, self.rng = inner, rng
+
+    def complete(self, request):
+        response = self.inner.complete(request)
+        if self.rng.random() < 1 / 3:
+            return LLMResponse(tuple(self.TEXT for _ in response.texts))
+        return response
+
+
+def random_config(method: str, rng):
+    """A random configuration of ``method``: replans 0-3 (CoT, ProgPrompt); simulations 1-6, candidates 1-4,
+    PUCT constant, max_steps 1-40 (both LLM-MCTS); the sampling temperature. The defaults in a third of the
+    episodes: small searches seldom reach the goal."""
+    if rng.random() < 1 / 3:
+        return METHODS[method][1]()
+    if method in ("cot", "progprompt"):
+        return METHODS[method][1](max_replans=rng.randint(0, 3), temperature=rng.choice([0.0, 0.7, 1.0]))
+    return METHODS[method][1](simulations=rng.randint(1, 6), c_puct=rng.choice([0.5, 1.0, 2.0]),
+                              candidates=rng.randint(1, 4), temperature=rng.choice([0.0, 0.8, 1.0]),
+                              max_steps=rng.choice([1, 5, 40, 40]))
+
+
+def random_budget(rng) -> Budget:
+    """Per-task budgets: the defaults in half the episodes (so that some reach the goal), else each count
+    from 1 (spent at the first call, action or expansion) to the default."""
+    if rng.random() < 0.5:
+        return Budget()
+    return Budget(llm_calls=rng.choice([1, 2, 3, 8, 400]), actions=rng.choice([1, 3, 10, 400]),
+                  expansions=rng.choice([1, 3, 10, 400]))
+
+
 def generator(method: str):
-    """Random valid inputs: a fresh recorded episode on a random task of the recorded pools."""
+    """Random valid inputs: a fresh recorded episode on a random task of the recorded pools, under a random
+    configuration and budget, with unreadable answers in about a third of the episodes (docs/porting.md,
+    "Checking and fuzzing a port": every reason an episode ends with)."""
     def generate(rng) -> dict:
         from reference.harness import household
 
         split, difficulty = rng.choice(sorted({(s, d) for s, d, _ in TASKS}))
-        return record(method, split, difficulty, rng.randrange(len(household.tasks(split, difficulty))))[1]
+        index = rng.randrange(len(household.tasks(split, difficulty)))
+        return record(method, split, difficulty, index, random_config(method, rng), random_budget(rng),
+                      rng if rng.random() < 0.3 else None)[1]
     return generate
 
 

@@ -6,6 +6,9 @@ replays them without our stub or our tabletop; fixtures/golden/README.md, "DAHLI
 
 from __future__ import annotations
 
+import copy
+import dataclasses
+import functools
 import inspect
 
 from reference import dahlia, dahlia_prompts as prompts
@@ -370,12 +373,13 @@ BAD_OUTPUT_RUNS = [
 ]
 
 
-def _record(task: str, seed: int, variant: dahlia.Variant, llm) -> dict:
+def _record(task: str, seed: int, variant: dahlia.Variant, llm, config: dahlia.Config | None = None) -> dict:
+    """A run of ``variant`` on a scene, recorded as a case input (``config``: its limits, the seed is ``seed``)."""
     env, world, interface = _scene(task, seed)
     recorder_api = RecordingAPI(dict(interface.callables))
     recording_world = RecordingWorld(world)
     recording_llm = RecordingLLM(llm)
-    config = dahlia.Config(seed=seed)
+    config = dataclasses.replace(config or dahlia.Config(), seed=seed)
     arranged = dahlia.arrange_examples(CURRICULUM, variant, seed)
     docs = {name: inspect.getdoc(fn) or "" for name, fn in interface.callables.items()}
     dahlia.run_dahlia(recording_world, dahlia.PlanInterface(recorder_api.callables(), interface.action_names,
@@ -423,34 +427,83 @@ def _words(rng, most: int) -> str:
     return " ".join(rng.choice(_WORDS) for _ in range(rng.randint(1, most)))
 
 
+@functools.lru_cache(maxsize=1)
+def _prompt_inputs() -> tuple[dict, ...]:
+    """The inputs of the prompt cases in the domain, built once (each needs a scene); callers copy them."""
+    return tuple(c.input for c in prompt_cases() if not c.case.startswith("error-"))
+
+
 def generate_prompt(rng) -> dict:
-    """A recorded prompt input with its free texts replaced by random ones (any text is a valid field)."""
-    data = dict(rng.choice([c for c in prompt_cases() if not c.case.startswith("error-")]).input)
+    """A recorded prompt input of a random kind with its free texts replaced by random ones (any text is a valid
+    field); a planner input also gets random object names, `cot`, feedback and a previous plan that is absent,
+    empty, white space only or code, so every combination of the replanning sections occurs."""
+    data = copy.deepcopy(rng.choice(_prompt_inputs()))
     for name in ("instruction", "dsc", "ctxt", "usage"):
         if name in data:
             data[name] = _words(rng, 12)
-    if "feedback" in data:
-        data["feedback"] = [_words(rng, 20) for _ in range(rng.randint(0, 3))]
+    if "objects" in data:
+        data["objects"] = [_words(rng, 4) for _ in range(rng.randint(0, 5))]
+    if data["kind"] == "planner":
+        data["feedback"] = [] if rng.random() < 0.5 else [_words(rng, 20) for _ in range(rng.randint(1, 3))]
+        data["cot"] = rng.random() < 0.5
+        previous = rng.choice([None, "", " \u3000\n", "stack_blocks(blocks, 'orange zone with obj_id 1')\n"])
+        data.pop("previous_code", None)
+        if previous is not None:
+            data["previous_code"] = previous
     return data
 
 
+def _random_budgets(rng) -> Budgets:
+    """The sandbox's defaults, or a step or action budget small enough to be spent by the recorded plans."""
+    return rng.choice([Budgets(), Budgets(steps=rng.choice([20, 60, 200])), Budgets(actions=rng.randint(1, 2))])
+
+
 def generate_verdict(rng) -> dict:
-    """A plan made of random lines of the recorded plans, run against a fresh scene and recorded."""
-    lines = [line for _, _, code in VERDICT_PLANS for line in code.splitlines() if line.strip()]
-    code = "\n".join(rng.choice(lines) for _ in range(rng.randint(1, 6))) + "\n"
+    """One to three recorded plans run one after the other (or, in a quarter of the inputs, random lines of them,
+    mostly rejected), under a random step or action budget, run against a fresh scene and recorded: every
+    status (ok, error, rejected, budget_exceeded) occurs."""
+    if rng.random() < 0.25:
+        lines = [line for _, _, code in VERDICT_PLANS for line in code.splitlines() if line.strip()]
+        code = "\n".join(rng.choice(lines) for _ in range(rng.randint(1, 6))) + "\n"
+    else:
+        code = "".join(rng.choice(VERDICT_PLANS)[2] for _ in range(rng.randint(1, 3)))
+    budgets = _random_budgets(rng)
     env, world, interface = _scene("A", 2)
     recorder = RecordingAPI(dict(interface.callables))
-    run_plan(code, recorder.callables(), set(interface.action_names), Budgets(), interface.error_types)
+    run_plan(code, recorder.callables(), set(interface.action_names), budgets, interface.error_types)
     return {"code": code, "api": sorted(interface.callables), "action_names": sorted(interface.action_names),
-            "transcript": recorder.transcript, "budgets": {"steps": Budgets().steps, "actions": Budgets().actions}}
+            "transcript": recorder.transcript, "budgets": {"steps": budgets.steps, "actions": budgets.actions}}
+
+
+class _Unreliable:
+    """The scripted LLM, but each planner answer is, with probability 1/3, one of `BAD_PLANS` and each reporter
+    answer, with probability 1/4, prose: random runs then hold every episode status and unreadable reports."""
+
+    BAD_PLANS = ("", "import os\n", "x = {}['missing']\n", "I would stack the blocks.", "while True:\n    pass\n",
+                 "stack_blocks([n for n in get_obj_names() if ' block ' in n], 'orange zone with obj_id 1')\n")
+
+    def __init__(self, inner, rng) -> None:
+        self.inner, self.rng = inner, rng
+
+    def complete(self, request):
+        from reference.llm import LLMResponse
+
+        if request.purpose == "code_plan" and self.rng.random() < 1 / 3:
+            return LLMResponse((self.rng.choice(self.BAD_PLANS),))
+        if request.purpose == "report" and self.rng.random() < 1 / 4:
+            return LLMResponse(("The blocks look fine, I think.",))
+        return self.inner.complete(request)
 
 
 def generate_episode(rng) -> dict:
-    """A fresh recorded episode: a task and seed of the recorded runs, any variant, the scripted LLM."""
+    """A fresh recorded run: a task and seed of the recorded runs, any variant, a random episode limit (1-5) and
+    helper depth (0-3), and in half the runs an unreliable LLM (`_Unreliable`)."""
     from llm_stub.tabletop import ScriptedTabletopLLM
 
     task = rng.choice(sorted({task for task, _, _ in EPISODE_RUNS}))
-    return _record(task, rng.randint(0, 4), dahlia.VARIANTS[rng.choice(sorted(dahlia.VARIANTS))], ScriptedTabletopLLM())
+    llm = ScriptedTabletopLLM() if rng.random() < 0.5 else _Unreliable(ScriptedTabletopLLM(), rng)
+    config = dahlia.Config(max_episodes=rng.randint(1, 5), function_depth=rng.randint(0, 3))
+    return _record(task, rng.randint(0, 4), dahlia.VARIANTS[rng.choice(sorted(dahlia.VARIANTS))], llm, config)
 
 
 ERRORS = (DahliaInputError, KeyError, TypeError, ValueError, AttributeError)  # AttributeError: a non-text read as text
