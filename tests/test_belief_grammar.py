@@ -21,3 +21,15 @@ def test_belief_lines_are_read_over_ascii():
                           "opens:  dishwasher ,\tfridge\u3000\nmug\u00a0: on table 3")
     assert belief.places == {"plate": [("INSIDE", "cabinet", 50.0)]}
     assert belief.opens == frozenset({"dishwasher", "fridge\u3000"})
+
+
+def test_observations_are_read_over_ascii():
+    from reference.baselines.belief import Memory
+    from reference.baselines.progprompt import close_to
+
+    memory = Memory()
+    memory.update("room: kitchen (1)\r\nsee: cup (8); plate (\u0669)\nholding: nothing")
+    assert memory.room == 1 and set(memory.items) == {8}
+    assert close_to("kitchen\r\nclose to: cup (8);\tsink (4)\r\n", "<sink> (4)")
+    assert not close_to("close to: sink (\u0664)", "<sink> (4)")
+    assert not close_to("x\u2028close to: sink (4)", "<sink> (4)")

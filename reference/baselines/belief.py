@@ -24,8 +24,10 @@ from dataclasses import dataclass, field
 
 from reference.parsing import lines_of
 
-_REF = re.compile(r"([A-Za-z0-9_]+) \((\d+)\)")
-_ITEM = re.compile(r"^\s*([A-Za-z0-9_]+) \((\d+)\)(?: \[([A-Z_, ]+)\])?(?: (on|inside) ([A-Za-z0-9_]+) \((\d+)\))?")
+# Observation texts are read over ASCII too: `[0-9]` digits, space and tab white space (no Unicode table).
+_REF = re.compile(r"([A-Za-z0-9_]+) \(([0-9]+)\)")
+_ITEM = re.compile(r"^[ \t]*([A-Za-z0-9_]+) \(([0-9]+)\)(?: \[([A-Z_, ]+)\])?"
+                   r"(?: (on|inside) ([A-Za-z0-9_]+) \(([0-9]+)\))?")
 VIRTUAL_ID = 100000  # ids of things the agent only imagines (no real id is this large)
 CHARACTER_ID = 99999  # the agent's own node in its belief worlds (it is not told its real id)
 
@@ -57,7 +59,7 @@ class Memory:
 
     def update(self, observation: str) -> None:
         see = []
-        for line in observation.splitlines():
+        for line in lines_of(observation):
             key, _, rest = line.partition(": ")
             if key == "room":
                 m = _REF.search(rest)
@@ -75,7 +77,7 @@ class Memory:
         for _, ident in self.holding:
             self.items.pop(ident, None)
         for m in see:
-            states = tuple(s.strip() for s in (m.group(3) or "").split(",") if s.strip())
+            states = tuple(s.strip(" ") for s in (m.group(3) or "").split(",") if s.strip(" "))
             parent = int(m.group(6)) if m.group(6) else None
             relation = m.group(4).upper() if m.group(4) else None
             self.items[int(m.group(2))] = Seen(m.group(1), states, relation, parent, self.room)

@@ -24,7 +24,7 @@ from typing import Any
 from reference import prompts
 from reference.baselines.episode import Budget, Episode
 from reference.llm import LLM, LLMRequest
-from reference.parsing import PlanStep, parse_script_plan
+from reference.parsing import PlanStep, lines_of, parse_script_plan
 from reference.tta import HouseholdWorld
 
 MAX_REPLANS = 10  # local replans after failures, the same number as CoT's global ones
@@ -42,9 +42,9 @@ class ProgPromptConfig:
 
 def close_to(observation: str, target: str) -> bool:
     """``assert close to <cup> (8)``: the observation's ``close to:`` line names ``cup (8)``."""
-    ref = re.sub(r"<([^<>]+)>\s*\((\d+)\)", r"\1 (\2)", target)
-    line = next((l for l in observation.splitlines() if l.startswith("close to:")), "")
-    return any(part.strip() == ref for part in line[len("close to:"):].split(";"))
+    ref = re.sub(r"<([^<>]+)>[ \t]*\(([0-9]+)\)", r"\1 (\2)", target)
+    line = next((l for l in lines_of(observation) if l.startswith("close to:")), "")  # the ASCII grammar's lines
+    return any(part.strip(" \t") == ref for part in line[len("close to:"):].split(";"))
 
 
 def run_progprompt(goal: str, world: HouseholdWorld, state: Any, llm: LLM, seed: int = 0,
