@@ -365,6 +365,9 @@ BAD_OUTPUT_RUNS = [
                     "'orange zone with obj_id 1')\n```"]}),
     ("unreadable-reporter", "an unreadable reporter answer means another episode", "H", 0,
      {"report": ["The blocks look fine, I think."]}),
+    # a fenced block of prompt white space only is code "\u3000\n", which is no code (docs/porting.md, "Code answers")
+    ("fenced-white-space-is-no-code", "a fenced block holding only prompt white space is no code", "A", 2,
+     {"code_plan": ["```python\n\u3000\t\n```"]}),
     # parse_function's usage: the plan's lines that call the helper, cut to 2,000 code points (not bytes: `ü`)
     ("usage-cut-at-2000", "a helper called on lines of over 2,000 characters: the usage is cut", "A", 2,
      {"code_plan": ["".join(f"# stack_blocks(blocks, zone) {i:02d}: the K\u00fcche blocks go on the orange zone, "
