@@ -22,8 +22,12 @@ import random
 import re
 from dataclasses import dataclass, field
 
-_REF = re.compile(r"([A-Za-z0-9_]+) \((\d+)\)")
-_ITEM = re.compile(r"^\s*([A-Za-z0-9_]+) \((\d+)\)(?: \[([A-Z_, ]+)\])?(?: (on|inside) ([A-Za-z0-9_]+) \((\d+)\))?")
+from reference.parsing import lines_of
+
+# Observation texts are read over ASCII too: `[0-9]` digits, space and tab white space (no Unicode table).
+_REF = re.compile(r"([A-Za-z0-9_]+) \(([0-9]+)\)")
+_ITEM = re.compile(r"^[ \t]*([A-Za-z0-9_]+) \(([0-9]+)\)(?: \[([A-Z_, ]+)\])?"
+                   r"(?: (on|inside) ([A-Za-z0-9_]+) \(([0-9]+)\))?")
 VIRTUAL_ID = 100000  # ids of things the agent only imagines (no real id is this large)
 CHARACTER_ID = 99999  # the agent's own node in its belief worlds (it is not told its real id)
 
@@ -55,7 +59,7 @@ class Memory:
 
     def update(self, observation: str) -> None:
         see = []
-        for line in observation.splitlines():
+        for line in lines_of(observation):
             key, _, rest = line.partition(": ")
             if key == "room":
                 m = _REF.search(rest)
@@ -73,7 +77,7 @@ class Memory:
         for _, ident in self.holding:
             self.items.pop(ident, None)
         for m in see:
-            states = tuple(s.strip() for s in (m.group(3) or "").split(",") if s.strip())
+            states = tuple(s.strip(" ") for s in (m.group(3) or "").split(",") if s.strip(" "))
             parent = int(m.group(6)) if m.group(6) else None
             relation = m.group(4).upper() if m.group(4) else None
             self.items[int(m.group(2))] = Seen(m.group(1), states, relation, parent, self.room)
@@ -107,14 +111,17 @@ class Condition:
     state: str | None = None
 
 
-_CONDITION = re.compile(r"^(INSIDE|ON)\(\s*(\w+)\s*,\s*(\w+)\s*\)$|^STATE\(\s*(\w+)\s*,\s*(ON|OFF)\s*\)$")
+# LLM answers follow the ASCII grammar of docs/porting.md ("The grammar of LLM text"): lines at LF (one CR
+# dropped), white space is space and tab, `\w` is [A-Za-z0-9_] and `\d` is [0-9] (re.ASCII).
+_CONDITION = re.compile(r"^(INSIDE|ON)\([ \t]*(\w+)[ \t]*,[ \t]*(\w+)[ \t]*\)$"
+                        r"|^STATE\([ \t]*(\w+)[ \t]*,[ \t]*(ON|OFF)[ \t]*\)$", re.ASCII)
 
 
 def parse_conditions(text: str) -> list[Condition]:
     """``INSIDE(plate, dishwasher)`` / ``ON(mug, kitchen_table)`` / ``STATE(tv, ON)``, one per line."""
     out = []
-    for line in text.splitlines():
-        m = _CONDITION.match(line.strip())
+    for line in lines_of(text):
+        m = _CONDITION.match(line.strip(" \t"))
         if m and m.group(1):
             out.append(Condition(m.group(1), m.group(2), m.group(3)))
         elif m:
@@ -122,8 +129,8 @@ def parse_conditions(text: str) -> list[Condition]:
     return out
 
 
-_BELIEF = re.compile(r"^(\w+): (.*)$")
-_CHOICE = re.compile(r"^(inside|on|in) (\w+) (\d+(?:\.\d+)?)$")
+_BELIEF = re.compile(r"^(\w+): (.*)$", re.ASCII)
+_CHOICE = re.compile(r"^(inside|on|in) (\w+) (\d+(?:\.\d+)?)$", re.ASCII)
 
 
 @dataclass
@@ -142,15 +149,15 @@ def parse_belief(text: str) -> Belief:
     ``opens: dishwasher, fridge`` -> `Belief`."""
     out: dict[str, list] = {}
     opens: set = set()
-    for line in text.splitlines():
-        m = _BELIEF.match(line.strip())
+    for line in lines_of(text):
+        m = _BELIEF.match(line.strip(" \t"))
         if not m:
             continue
         if m.group(1) == "opens":
-            opens |= {w.strip() for w in m.group(2).split(",") if w.strip()}
+            opens |= {w.strip(" \t") for w in m.group(2).split(",") if w.strip(" \t")}
             continue
         for part in m.group(2).split(","):
-            c = _CHOICE.match(part.strip())
+            c = _CHOICE.match(part.strip(" \t"))
             if c and float(c.group(3)) > 0:
                 relation = {"inside": "INSIDE", "on": "ON", "in": "ROOM"}[c.group(1)]
                 out.setdefault(m.group(1), []).append((relation, c.group(2), float(c.group(3))))

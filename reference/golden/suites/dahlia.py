@@ -6,11 +6,15 @@ replays them without our stub or our tabletop; fixtures/golden/README.md, "DAHLI
 
 from __future__ import annotations
 
+import copy
+import dataclasses
+import functools
 import inspect
 
 from reference import dahlia, dahlia_prompts as prompts
 from reference.dahlia_examples import CURRICULUM
-from reference.golden.domain import BOOL, NUMBER, TEXT, Kind, ListOf, MapOf, Pair, check, one_of
+from reference.golden.domain import (BOOL, COUNT, INTEGER, NUMBER, POSITIVE, TEXT, Kind, ListOf, MapOf, Pair, check,
+                                     one_of)
 from reference.golden.vectors import DOMAIN_SPEC, Case, Suite
 from reference.sandbox import Budgets, run_plan
 from reference.golden.suites._dahlia_replay import (RecordingAPI, RecordingLLM, RecordingWorld, ReplayAPI,
@@ -146,6 +150,7 @@ def prompt_cases() -> list[Case]:
         Case("lmp-parse-completion", "parse_completion prompt", *lmp,
              {"kind": "parse_completion", "dsc": instruction, "ctxt": ctxt}),
     ]
+    cases += replanning_cases(cases[2].input) + quoting_cases() + white_space_cases()
     planner = cases[0].input
     for name, description, data in [
             ("unknown-field", "a field the kind does not define", {**planner, "objects_seen": []}),
@@ -153,6 +158,78 @@ def prompt_cases() -> list[Case]:
             ("objects-not-a-list", "objects is a list of names, not one text", {**planner, "objects": "a"}),
             ("dsc-not-a-text", "an LMP query is a text", {"kind": "parse_obj_name", "dsc": ["a"], "ctxt": "a"})]:
         cases.append(Case(f"error-{name}", f"out of domain: {description}", *DOMAIN_SPEC, data))
+    return cases
+
+
+def replanning_cases(replan: dict) -> list[Case]:
+    """When the two replanning sections appear in a planner prompt: the code section when `previous_code` is
+    not prompt white space only, the feedback section when `feedback` is not empty (docs/spec-notes.md P4)."""
+    spec = ("DAHLIA Sec. III-D", "structured feedback is provided to guide the generation of a revised plan in the "
+                                 "next episode")
+    only_code = {**replan, "feedback": []}
+    only_feedback = {k: v for k, v in replan.items() if k != "previous_code"}
+    blank_code = {**replan, "previous_code": " \t\u3000\n"}
+    return [Case("planner-previous-code-only", "a previous plan and no feedback: the code section alone", *spec,
+                 only_code),
+            Case("planner-feedback-only", "feedback and no previous plan: the feedback section alone", *spec,
+                 only_feedback),
+            Case("planner-previous-code-white-space-only", "a previous plan of prompt white space only has no "
+                 "section", *spec, blank_code)]
+
+
+def quoting_cases() -> list[Case]:
+    """The objects line's quoted names and the reporter's view JSON for every class of code point
+    (reference/quoting.py; docs/spec-notes.md P1, P2)."""
+    spec = ("DAHLIA Appendix A", "Current Task")
+    small = {"kind": "cap", "api_docs": {}, "examples": [], "instruction": "Stack the blocks."}
+    names = {
+        "ascii-quotes": ["it's", 'say "hi"', "both ' and \"", "back\\slash", ""],
+        "controls": ["tab\there", "line\nend", "cr\r", "nul\x00", "unit\x1f", "escape\x1b", "delete\x7f"],
+        "non-ascii": ["K\u00fcche", "next\x85line", "no\xa0break", "ideographic\u3000space", "line\u2028sep",
+                      "bom\ufeff", "grin\U0001f600", "max\U0010ffff"],
+    }
+    cases = [Case(f"objects-quoting-{name}", f"the objects line quotes {name.replace('-', ' ')} names", *spec,
+                  {**small, "objects": objects}) for name, objects in names.items()]
+    view_spec = ("DAHLIA Sec. III-D", "paired RGB-D observations")
+    report = {"kind": "reporter", "api_docs": {}, "examples": [], "instruction": "Stack the blocks.",
+              "code": "", "execution": "status no_code; 0 actions", "after": {"objects": []}}
+    escapes = {"name": "quote \" back \\ nl \n cr \r tab \t bs \b ff \f nul \x00 del \x7f K\u00fcche "
+                       "\u2028 \U0001f600", "Zeta": "upper case sorts first", "_": None, "alpha": True, "beta": False,
+               "\u00e9": "a key above U+007E sorts last"}
+    numbers = {"integers": [0, -7, 9007199254740993],
+               "floats": [0.25, 12.0, -0.0, 0.1, 0.0001, 1e-05, 123456789012345.6, 1e15, 1e16, 2.5e16, 5e-324,
+                          1.7976931348623157e308, -1.5e-07]}
+    return cases + [
+        Case("view-json-key-order-and-escapes", "the view JSON: keys by code point, ASCII escapes, surrogate pairs",
+             *view_spec, {**report, "before": {"camera": "top", "objects": [escapes]}}),
+        Case("view-json-numbers", "the view JSON: integers in every digit, floats as shortest round-trip decimals",
+             *view_spec, {**report, "before": {"objects": [numbers]}})]
+
+
+# Prompt white space (docs/porting.md, "Ends of texts"), one case per class, and code points that are not it.
+WHITE_SPACE_CLASSES = [
+    ("ascii", " \t\n\v\f\r"), ("information-separators", "\x1c\x1d\x1e\x1f"), ("latin-1", "\x85\xa0"),
+    ("unicode-spaces", "\u1680" + "".join(chr(c) for c in range(0x2000, 0x200B)) + "\u202f\u205f\u3000"),
+    ("line-and-paragraph-separators", "\u2028\u2029")]
+NOT_WHITE_SPACE = "\u200b\u180e\u2060\ufeff"  # zero-width and format characters: kept
+
+
+def white_space_cases() -> list[Case]:
+    spec = ("DAHLIA Table II", "Each performs a narrowly scoped transformation")
+    cases = [Case(f"prompt-white-space-{name}", f"a body's trailing {name.replace('-', ' ')} white space is cut",
+                  *spec, {"kind": "parse_obj_name", "dsc": "movable blocks" + chars, "ctxt": "objects" + chars})
+             for name, chars in WHITE_SPACE_CLASSES]
+    cases.append(Case("prompt-white-space-not-zero-width", "zero-width and format characters are not white space",
+                      *spec, {"kind": "parse_obj_name", "dsc": "movable blocks" + NOT_WHITE_SPACE + " ",
+                              "ctxt": "objects"}))
+    line_ends = "f(x) -> int\nnl\r\ncrlf\rcr\vvt\fff\x1cfs\x1dgs\x1ers\x85nel\u2028ls\u2029ps\x1fus-kept\n"
+    cases.append(Case("api-doc-line-ends", "a docstring is split at every docstring line end, U+001F is none",
+                      *spec, {"kind": "parse_function", "name": "g", "usage": "g(1)", "api_docs": {"f": line_ends}}))
+    usage = "\n".join(f"x{i:03d} = g(x{i - 1:03d})  # K\u00fcche" for i in range(1, 200))[:2001]
+    cases += [Case(f"lmp-parse-function-usage-{len(u)}", f"a usage of {len(u)} characters is inserted whole (the "
+                   "2,000-character cut is the episode's)", *spec,
+                   {"kind": "parse_function", "name": "g", "usage": u, "api_docs": {}})
+              for u in (usage[:1999], usage[:2000], usage)]
     return cases
 
 
@@ -229,15 +306,16 @@ def verdict_cases() -> list[Case]:
 # --------------------------------------------------------------------------- dahlia.episode
 
 
+# The loop's settings, field by field: integers as written (`8`, `-0`; not `8.0` or `8e0`), booleans as booleans
+# (docs/spec-notes.md P6).
+VARIANT = {"name": TEXT, "closed_loop": BOOL, "ordered": BOOL, "cot": BOOL, "style": TEXT, "lmps?": ListOf(TEXT)}
+CONFIG = {"max_episodes": POSITIVE, "function_depth": COUNT, "seed": INTEGER}
+
+
 def _variant(data) -> dahlia.Variant:
-    if not isinstance(data, dict):
-        raise DahliaInputError("variant: expected an object")
-    try:
-        lmps = tuple(str(n) for n in data.get("lmps", dahlia.Variant.lmps))
-        return dahlia.Variant(str(data["name"]), bool(data["closed_loop"]), bool(data["ordered"]), bool(data["cot"]),
-                              str(data["style"]), lmps)
-    except KeyError as exc:
-        raise DahliaInputError(f"variant: missing field {exc}") from None
+    check(data, VARIANT, "variant")
+    lmps = tuple(data.get("lmps", dahlia.Variant.lmps))
+    return dahlia.Variant(data["name"], data["closed_loop"], data["ordered"], data["cot"], data["style"], lmps)
 
 
 def run_episode(data: dict) -> dict:
@@ -248,8 +326,9 @@ def run_episode(data: dict) -> dict:
     interface = dahlia.PlanInterface(api.callables(), frozenset(_need(data, "action_names")[0]), api.error_types(),
                                      str(data.get("frame_doc", "")))
     replay_llm = ReplayLLM(llm)
-    cfg = dahlia.Config(max_episodes=int(config["max_episodes"]), function_depth=int(config["function_depth"]),
-                        seed=int(config["seed"]))
+    check(config, CONFIG, "config")
+    cfg = dahlia.Config(max_episodes=config["max_episodes"], function_depth=config["function_depth"],
+                        seed=config["seed"])
     result = dahlia.run_dahlia(ReplayWorld(instruction, world["object_names"], world["views"],
                                                        world.get("images", [])), interface, replay_llm,
                                _variant(variant), cfg, arranged=[(str(t), str(x)) for t, x in examples])
@@ -286,15 +365,24 @@ BAD_OUTPUT_RUNS = [
                     "'orange zone with obj_id 1')\n```"]}),
     ("unreadable-reporter", "an unreadable reporter answer means another episode", "H", 0,
      {"report": ["The blocks look fine, I think."]}),
+    # a fenced block of prompt white space only is code "\u3000\n", which is no code (docs/porting.md, "Code answers")
+    ("fenced-white-space-is-no-code", "a fenced block holding only prompt white space is no code", "A", 2,
+     {"code_plan": ["```python\n\u3000\t\n```"]}),
+    # parse_function's usage: the plan's lines that call the helper, cut to 2,000 code points (not bytes: `ü`)
+    ("usage-cut-at-2000", "a helper called on lines of over 2,000 characters: the usage is cut", "A", 2,
+     {"code_plan": ["".join(f"# stack_blocks(blocks, zone) {i:02d}: the K\u00fcche blocks go on the orange zone, "
+                            "one by one, smallest first\n" for i in range(25))
+                    + "stack_blocks([n for n in get_obj_names() if ' block ' in n], 'orange zone with obj_id 1')\n"]}),
 ]
 
 
-def _record(task: str, seed: int, variant: dahlia.Variant, llm) -> dict:
+def _record(task: str, seed: int, variant: dahlia.Variant, llm, config: dahlia.Config | None = None) -> dict:
+    """A run of ``variant`` on a scene, recorded as a case input (``config``: its limits, the seed is ``seed``)."""
     env, world, interface = _scene(task, seed)
     recorder_api = RecordingAPI(dict(interface.callables))
     recording_world = RecordingWorld(world)
     recording_llm = RecordingLLM(llm)
-    config = dahlia.Config(seed=seed)
+    config = dataclasses.replace(config or dahlia.Config(), seed=seed)
     arranged = dahlia.arrange_examples(CURRICULUM, variant, seed)
     docs = {name: inspect.getdoc(fn) or "" for name, fn in interface.callables.items()}
     dahlia.run_dahlia(recording_world, dahlia.PlanInterface(recorder_api.callables(), interface.action_names,
@@ -319,6 +407,17 @@ def episode_cases() -> list[Case]:
     cases += [Case(case, description, "DAHLIA Sec. III-D", "such errors manifest as additional planning iterations "
                    "rather than unsafe control behavior", _record(task, seed, dahlia.FULL, _Scripted(answers)))
               for case, description, task, seed, answers in BAD_OUTPUT_RUNS]
+    base = cases[0].input
+    for name, description, field, value in [
+            ("max-episodes-written-5.0", "an integer field is an integer as written, not 5.0", "config",
+             {**base["config"], "max_episodes": 5.0}),
+            ("max-episodes-zero", "a run has at least one episode", "config", {**base["config"], "max_episodes": 0}),
+            ("function-depth-negative", "the helper depth is an integer >= 0", "config",
+             {**base["config"], "function_depth": -1}),
+            ("seed-a-text", "the seed is an integer", "config", {**base["config"], "seed": "0"}),
+            ("closed-loop-not-a-boolean", "closed_loop is true or false, not 1", "variant",
+             {**base["variant"], "closed_loop": 1})]:
+        cases.append(Case(f"error-{name}", f"out of domain: {description}", *DOMAIN_SPEC, {**base, field: value}))
     return cases
 
 
@@ -331,34 +430,83 @@ def _words(rng, most: int) -> str:
     return " ".join(rng.choice(_WORDS) for _ in range(rng.randint(1, most)))
 
 
+@functools.lru_cache(maxsize=1)
+def _prompt_inputs() -> tuple[dict, ...]:
+    """The inputs of the prompt cases in the domain, built once (each needs a scene); callers copy them."""
+    return tuple(c.input for c in prompt_cases() if not c.case.startswith("error-"))
+
+
 def generate_prompt(rng) -> dict:
-    """A recorded prompt input with its free texts replaced by random ones (any text is a valid field)."""
-    data = dict(rng.choice([c for c in prompt_cases() if not c.case.startswith("error-")]).input)
+    """A recorded prompt input of a random kind with its free texts replaced by random ones (any text is a valid
+    field); a planner input also gets random object names, `cot`, feedback and a previous plan that is absent,
+    empty, white space only or code, so every combination of the replanning sections occurs."""
+    data = copy.deepcopy(rng.choice(_prompt_inputs()))
     for name in ("instruction", "dsc", "ctxt", "usage"):
         if name in data:
             data[name] = _words(rng, 12)
-    if "feedback" in data:
-        data["feedback"] = [_words(rng, 20) for _ in range(rng.randint(0, 3))]
+    if "objects" in data:
+        data["objects"] = [_words(rng, 4) for _ in range(rng.randint(0, 5))]
+    if data["kind"] == "planner":
+        data["feedback"] = [] if rng.random() < 0.5 else [_words(rng, 20) for _ in range(rng.randint(1, 3))]
+        data["cot"] = rng.random() < 0.5
+        previous = rng.choice([None, "", " \u3000\n", "stack_blocks(blocks, 'orange zone with obj_id 1')\n"])
+        data.pop("previous_code", None)
+        if previous is not None:
+            data["previous_code"] = previous
     return data
 
 
+def _random_budgets(rng) -> Budgets:
+    """The sandbox's defaults, or a step or action budget small enough to be spent by the recorded plans."""
+    return rng.choice([Budgets(), Budgets(steps=rng.choice([20, 60, 200])), Budgets(actions=rng.randint(1, 2))])
+
+
 def generate_verdict(rng) -> dict:
-    """A plan made of random lines of the recorded plans, run against a fresh scene and recorded."""
-    lines = [line for _, _, code in VERDICT_PLANS for line in code.splitlines() if line.strip()]
-    code = "\n".join(rng.choice(lines) for _ in range(rng.randint(1, 6))) + "\n"
+    """One to three recorded plans run one after the other (or, in a quarter of the inputs, random lines of them,
+    mostly rejected), under a random step or action budget, run against a fresh scene and recorded: every
+    status (ok, error, rejected, budget_exceeded) occurs."""
+    if rng.random() < 0.25:
+        lines = [line for _, _, code in VERDICT_PLANS for line in code.splitlines() if line.strip()]
+        code = "\n".join(rng.choice(lines) for _ in range(rng.randint(1, 6))) + "\n"
+    else:
+        code = "".join(rng.choice(VERDICT_PLANS)[2] for _ in range(rng.randint(1, 3)))
+    budgets = _random_budgets(rng)
     env, world, interface = _scene("A", 2)
     recorder = RecordingAPI(dict(interface.callables))
-    run_plan(code, recorder.callables(), set(interface.action_names), Budgets(), interface.error_types)
+    run_plan(code, recorder.callables(), set(interface.action_names), budgets, interface.error_types)
     return {"code": code, "api": sorted(interface.callables), "action_names": sorted(interface.action_names),
-            "transcript": recorder.transcript, "budgets": {"steps": Budgets().steps, "actions": Budgets().actions}}
+            "transcript": recorder.transcript, "budgets": {"steps": budgets.steps, "actions": budgets.actions}}
+
+
+class _Unreliable:
+    """The scripted LLM, but each planner answer is, with probability 1/3, one of `BAD_PLANS` and each reporter
+    answer, with probability 1/4, prose: random runs then hold every episode status and unreadable reports."""
+
+    BAD_PLANS = ("", "import os\n", "x = {}['missing']\n", "I would stack the blocks.", "while True:\n    pass\n",
+                 "stack_blocks([n for n in get_obj_names() if ' block ' in n], 'orange zone with obj_id 1')\n")
+
+    def __init__(self, inner, rng) -> None:
+        self.inner, self.rng = inner, rng
+
+    def complete(self, request):
+        from reference.llm import LLMResponse
+
+        if request.purpose == "code_plan" and self.rng.random() < 1 / 3:
+            return LLMResponse((self.rng.choice(self.BAD_PLANS),))
+        if request.purpose == "report" and self.rng.random() < 1 / 4:
+            return LLMResponse(("The blocks look fine, I think.",))
+        return self.inner.complete(request)
 
 
 def generate_episode(rng) -> dict:
-    """A fresh recorded episode: a task and seed of the recorded runs, any variant, the scripted LLM."""
+    """A fresh recorded run: a task and seed of the recorded runs, any variant, a random episode limit (1-5) and
+    helper depth (0-3), and in half the runs an unreliable LLM (`_Unreliable`)."""
     from llm_stub.tabletop import ScriptedTabletopLLM
 
     task = rng.choice(sorted({task for task, _, _ in EPISODE_RUNS}))
-    return _record(task, rng.randint(0, 4), dahlia.VARIANTS[rng.choice(sorted(dahlia.VARIANTS))], ScriptedTabletopLLM())
+    llm = ScriptedTabletopLLM() if rng.random() < 0.5 else _Unreliable(ScriptedTabletopLLM(), rng)
+    config = dahlia.Config(max_episodes=rng.randint(1, 5), function_depth=rng.randint(0, 3))
+    return _record(task, rng.randint(0, 4), dahlia.VARIANTS[rng.choice(sorted(dahlia.VARIANTS))], llm, config)
 
 
 ERRORS = (DahliaInputError, KeyError, TypeError, ValueError, AttributeError)  # AttributeError: a non-text read as text
