@@ -30,7 +30,7 @@ from reference.llm import LLM, LLMRequest
 from reference.parsing import parse_alternatives, parse_plan
 from reference.task_tree import (Node, Status, construct, execute_loop, expand, find_failures, leftmost_path,
                                  order_by_agreement, subtask_type)
-from reference.tree_json import node_ids, tree_to_json
+from reference.tree_json import ids_of, node_ids, tree_to_json
 
 PLANNER_STYLES = tuple(prompts.PLANNER_STYLES)  # three planners, one request each
 PLAN_TEMPERATURE = 0.7  # planners are samples of one model, so T > 0 (not given in the paper)
@@ -161,7 +161,7 @@ def run_tta(goal: str, world: HouseholdWorld, state: Any, llm: LLM, index: Exper
     is_failure_prone = located_subtask_rule(config.failure_prone)
     targets: list[Node] = []
     find_failures(root, targets, is_failure_prone)
-    target_ids = [node_ids(root)[id(t)] for t in targets]
+    target_ids = ids_of(targets)
     counter = [rejected]
     expand(root, is_failure_prone, alternatives_proposer(llm, goal, config, seed, counter))  # Alg. 2
     ids = node_ids(root)

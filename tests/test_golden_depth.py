@@ -96,3 +96,22 @@ def test_compare_tells_two_deep_answers_apart():
     other = json_text.loads("[" * DEPTH + "2" + "]" * DEPTH)
     assert value_difference(deep, deep, None) is None
     assert value_difference(deep, other, None).endswith("[0]: expected 1, got 2")
+
+
+def test_expanding_a_deep_chain_takes_memory_linear_in_its_depth():
+    """Only the targets' ids are written out (here none): every node's id of a chain n deep is n squared characters
+    together (for 10,000 deep, 100 MB; for 100,000 deep, the 10 GB this once took)."""
+    import tracemalloc
+
+    from reference.golden.suites.task_tree import run_expand
+
+    depth = 10_000
+    data = json_text.loads('{"tree":%s,"failure_prone_types":["B"],"alternatives":{}}' % chain_text(depth))
+    tracemalloc.start()
+    try:
+        answer = run_expand(data)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert answer["targets"] == [] and chain_subtasks(answer["tree"]) == [f"A({i})" for i in range(depth)]
+    assert peak < 40 * 1024 * 1024, f"{peak / 2**20:.0f} MiB"

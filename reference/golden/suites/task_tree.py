@@ -68,10 +68,10 @@ def run_expand(data: dict) -> dict:
     if not isinstance(alternatives, dict):
         raise TaskTreeError("alternatives: expected an object keyed by target id")
     is_failure_prone = failure_prone_types(types)
-    ids = node_ids(root)  # ids are taken on the input tree, before any insertion
     targets: list = []
     find_failures(root, targets, is_failure_prone)
-    target_ids = [ids[id(node)] for node in targets]
+    target_ids = ids_of(targets)  # taken on the input tree, before any insertion
+    ids = {id(node): node_id for node, node_id in zip(targets, target_ids)}
     for key in sorted(alternatives):
         if key not in target_ids:
             raise TaskTreeError(f"alternatives[{key!r}]: node {key!r} is not a failure-prone node of the tree")
