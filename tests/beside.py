@@ -2,9 +2,10 @@
 
 pytest runs one test at a time, on one core. A job here is a script whose work is all in processes
 of its own (a real model server answering whole episodes, another executor replaying 518 programs,
-regens under other hash seeds). Once the suite is collected, the jobs that some collected test asks
-for run one after another, in the order the suite will need them, on the core pytest leaves idle; the
-test that asks for a job's result waits for it and makes its assertions on what the job wrote. Nothing
+regens under other hash seeds). Once the suite is collected, the modules whose tests use a job move
+to the end of the run, and the jobs run one after another, in the order those tests come, on the core
+pytest leaves idle; the test that asks for a job's result waits for it (by then it has usually
+finished) and makes its assertions on what the job wrote. Nothing
 is shared but the job's output folder. When the session ends, a job still running is killed with its
 whole process group and every job's folder is deleted.
 
@@ -112,6 +113,17 @@ JOBS: dict[str, Job] = {
     "real_model_episodes": Job("real_llm_episodes_job.py", timeout=3600.0),
 }
 _closed = threading.Event()  # set when the session ends: no job starts after it
+
+
+def wants_a_job(item) -> bool:
+    return any(name in JOBS for name in getattr(item, "fixturenames", ()))
+
+
+def jobs_last(items) -> list:
+    """``items`` with every module that holds a test using a job moved to the end, in their order: the jobs
+    then have the rest of the suite to finish in. Whole modules move, so a module's fixtures are set up once."""
+    late = {item.path for item in items if wants_a_job(item)}
+    return [i for i in items if i.path not in late] + [i for i in items if i.path in late]
 
 
 def start_for(items) -> None:

@@ -1,7 +1,8 @@
 """Hypothesis profiles: `ci` (default) is derandomized so every run checks the same
 examples; `dev` searches longer. Choose with HYPOTHESIS_PROFILE=dev.
 
-The jobs of tests/beside.py start once the suite is collected, if a collected test asks for one."""
+The jobs of tests/beside.py start once the suite is collected, if a collected test asks for one; the
+modules that use them run last."""
 
 import os
 
@@ -16,6 +17,10 @@ settings.register_profile("ci", derandomize=True, max_examples=200, deadline=Non
 settings.register_profile("dev", max_examples=5000, deadline=None,
                           suppress_health_check=[HealthCheck.too_slow])
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+
+def pytest_collection_modifyitems(session, config, items):
+    items[:] = beside.jobs_last(items)
 
 
 def pytest_collection_finish(session):

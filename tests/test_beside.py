@@ -96,3 +96,14 @@ def test_a_removed_job_is_gone_and_its_folder_too(tmp_path):
     pid = json.loads((job.out / "pid").read_text())
     job.remove()
     assert not alive(pid) and not job.out.exists()
+
+
+def test_modules_that_use_a_job_move_whole_to_the_end_in_their_order():
+    def item(path, *fixtures):
+        return SimpleNamespace(path=path, fixturenames=list(fixtures), name=f"{path}:{fixtures}")
+
+    items = [item("a.py"), item("b.py", "interop_rows"), item("b.py"), item("c.py"), item("d.py"),
+             item("d.py", "real_model_episodes"), item("e.py")]
+    moved = beside.jobs_last(items)
+    assert [i.path for i in moved] == ["a.py", "c.py", "e.py", "b.py", "b.py", "d.py", "d.py"]
+    assert sorted(map(id, moved)) == sorted(map(id, items))
