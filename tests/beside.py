@@ -22,7 +22,6 @@ import subprocess
 import sys
 import tempfile
 import threading
-import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -37,7 +36,6 @@ class Job:
     timeout: float  # seconds from the job's start to its result, beyond which the waiting test fails
     process: subprocess.Popen | None = None
     out: Path | None = None
-    started: float = 0.0
     queued: bool = False  # a queue will run it: a test that asks for it waits for its turn
     finished: threading.Event = field(default_factory=threading.Event)
     lock: threading.Lock = field(default_factory=threading.Lock)
@@ -47,7 +45,6 @@ class Job:
             if self.process is not None or _closed.is_set():
                 return
             self.out = Path(tempfile.mkdtemp(prefix=f"lhref-beside-{Path(self.script).stem}-"))
-            self.started = time.monotonic()
             with (self.out / "log.txt").open("wb") as log:
                 # A session of its own: the job and everything it starts end together (killpg), and a Ctrl-C
                 # at pytest's terminal is pytest's to act on.
