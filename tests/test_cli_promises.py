@@ -196,6 +196,25 @@ def test_tta_refuses_an_output_on_the_replayed_recording_and_two_outputs_on_one_
 # --------------------------------------------------------------------------- network faults, worded
 
 
+def read_whole_request(conn: socket.socket) -> None:
+    """Read the request to the end of its body. Closing a socket with unread bytes sends a reset, and a reset
+    can overtake the reply: the client would report a dropped connection instead of the reply's fault."""
+    data = b""
+    while b"\r\n\r\n" not in data:
+        chunk = conn.recv(65536)
+        if not chunk:
+            return
+        data += chunk
+    head, _, body = data.partition(b"\r\n\r\n")
+    length = next((int(line.split(b":", 1)[1]) for line in head.split(b"\r\n")
+                   if line.lower().startswith(b"content-length:")), 0)
+    while len(body) < length:
+        chunk = conn.recv(65536)
+        if not chunk:
+            return
+        body += chunk
+
+
 class RawServer:
     """A TCP server that answers every connection with ``reply`` (bytes), sent ``drip`` bytes at a time with
     ``pause`` seconds between, then holds the connection (``hold``) or closes it."""
@@ -221,7 +240,7 @@ class RawServer:
         try:
             conn.settimeout(1.0)
             try:
-                conn.recv(1 << 20)  # the request (its start is enough)
+                read_whole_request(conn)
             except OSError:
                 pass
             step = self.drip or len(self.reply)
