@@ -106,7 +106,7 @@ JOBS: dict[str, Job] = {
     "interop_rows": Job("interop_rows_job.py", timeout=1800.0),
     # `lhref golden regen` in processes whose PYTHONHASHSEED is 0 and 4242.
     "hash_seed_regens": Job("hash_seed_regens_job.py", timeout=1800.0),
-    # One TTA* and one DAHLIA episode against SmolLM2 on llama.cpp, each recorded and replayed.
+    # One TTA* and one open-loop DAHLIA episode against SmolLM2 on llama.cpp, each recorded and replayed.
     "real_model_episodes": Job("real_llm_episodes_job.py", timeout=3600.0),
 }
 _closed = threading.Event()  # set when the session ends: no job starts after it

@@ -2,7 +2,8 @@
 examples; `dev` searches longer. Choose with HYPOTHESIS_PROFILE=dev.
 
 The jobs of tests/beside.py start once the suite is collected, if a collected test asks for one; the
-modules that use them run last."""
+modules that use them run last. On two or more cores, tests/shards.py runs some of the modules in a
+second pytest process at the same time."""
 
 import os
 
@@ -11,6 +12,8 @@ from hypothesis import HealthCheck, settings
 
 import beside
 from real_llm import require_real_llm
+
+pytest_plugins = ("shards",)
 
 settings.register_profile("ci", derandomize=True, max_examples=200, deadline=None,
                           suppress_health_check=[HealthCheck.too_slow])

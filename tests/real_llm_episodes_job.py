@@ -1,7 +1,7 @@
 """The work of tests/test_real_llm_episodes.py, run beside the suite (tests/beside.py): python THIS OUT_DIR.
 
 Starts SmolLM2-135M on llama.cpp's server (or uses the one `lhref local-llm run -- pytest` passes in
-LHREF_LLM_URL), runs one TTA* and one DAHLIA episode against it with --record, replays each recording
+LHREF_LLM_URL), runs one TTA* and one open-loop DAHLIA episode against it with --record, replays each recording
 with --llm replay:, and writes every status, output and recording path to OUT_DIR/result.json. The
 server gets every core but one, the one pytest runs on. Each command runs as its own process, as a
 user runs it.
@@ -19,7 +19,10 @@ from real_llm import missing_real_llm  # tests/, this script's folder, is on sys
 
 EPISODES = {
     "tta": ["tta", "--split", "base", "--difficulty", "simple", "--task", "0", "--json"],
-    "dahlia": ["dahlia", "--task", "A", "--seed", "0", "--max-episodes", "1", "--json"],
+    # Open loop (planner-only): the code plan and the helper programs it asks for. A reporter call would
+    # add a 4,800-token prompt, about two minutes of one core here (~50 prompt tokens/s, measured), for a
+    # path the recorded transcripts replay (fixtures/recorded/) and fake servers test (test_openai_compat).
+    "dahlia": ["dahlia", "--task", "A", "--seed", "0", "--variant", "planner-only", "--json"],
 }
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -1,4 +1,4 @@
-"""One TTA* episode and one DAHLIA episode end to end with a real model (SmolLM2-135M on llama.cpp's server).
+"""One TTA* episode and one open-loop DAHLIA episode end to end with a real model (SmolLM2-135M on llama.cpp's server).
 
 The server is started for the episodes (or passed in: `lhref local-llm run -- pytest -m real_llm`).
 Each run is recorded with --record, then replayed with --llm replay: and must print the same bytes.
