@@ -8,7 +8,7 @@ import pickle
 import struct
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from reference.embedding import Indexed, IndexedBlock, hashgram, length
@@ -39,6 +39,8 @@ ENTRY = st.one_of(st.just(0.0), st.floats(-1e12, 1e12, allow_nan=False, allow_in
 
 
 @settings(max_examples=300)
+# A negative dot product that underflows to -0.0: the clip gives +0.0 (numpy.maximum alone gave -0.0).
+@example(([[0.0] * 12] * 7 + [[0.0] * 7 + [-1.0] + [0.0] * 4], [0.0] * 7 + [2.2250738585e-313] + [0.0] * 3 + [90071992548.0]))
 @given(st.integers(1, 40).flatmap(lambda n: st.tuples(st.lists(st.lists(ENTRY, min_size=n, max_size=n), min_size=1,
                                                                 max_size=8), st.lists(ENTRY, min_size=n, max_size=n))))
 def test_block_and_scalar_similarities_are_the_definition_bit_for_bit(case):

@@ -56,5 +56,7 @@ class NumpyBlock:
         picked[1:, 0] = query[self.columns]
         dots = numpy.cumsum(self.values * picked, axis=0)[-1]
         with numpy.errstate(divide="ignore", invalid="ignore"):
-            out = numpy.minimum(1.0, numpy.maximum(0.0, dots / (self.lengths * query_length)))
+            # `+ 0.0` because the clip is Python's max(0.0, x), which gives +0.0 for x = -0.0 (a negative dot
+            # product that underflows), where numpy.maximum gives its second operand, -0.0.
+            out = numpy.minimum(1.0, numpy.maximum(0.0, dots / (self.lengths * query_length)) + 0.0)
         return numpy.where(self.lengths == 0.0, 0.0, out).tolist()
