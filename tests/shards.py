@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -115,9 +116,11 @@ class Shard:
         return log.read_text(encoding="utf-8", errors="replace")[-chars:] if log.is_file() else ""
 
     def stop(self) -> None:
+        """Kill the shard if it still runs (this session was interrupted) and delete its folder."""
         if self.process.poll() is None:
             self.process.kill()
         self.process.wait()
+        shutil.rmtree(self.folder, ignore_errors=True)
 
 
 _shard: Shard | None = None

@@ -20,9 +20,12 @@ HERE = Path(__file__).resolve().parent
 MODULES = ("test_a.py", "test_b.py", "test_c.py", "test_d.py")
 RECORDER = '''
 import os, pathlib
+HERE = pathlib.Path(__file__).parent
 def ran(name):
-    with open(pathlib.Path(__file__).parent / "ran.txt", "a") as out:
+    with open(HERE / "ran.txt", "a") as out:
         out.write(f"{name} {os.getpid()} {'shard' if os.environ.get('LHREF_TEST_SHARD_OUT') else 'main'}\\n")
+    if os.environ.get("LHREF_TEST_SHARD_OUT"):
+        (HERE / "shard_out.txt").write_text(os.environ["LHREF_TEST_SHARD_OUT"])
 '''
 
 
@@ -77,6 +80,8 @@ def test_a_split_run_runs_every_test_once_in_two_processes_and_reports_as_one_ru
     assert {w for _, w in where.values()} == {"main", "shard"} and len({p for p, _ in where.values()}) == 2
     for m in MODULES:  # whole modules move
         assert len({where[f"{m[5]}_{t}"] for t in ("0", "1", "bad", "skip", "xfail")}) == 1
+    folder = Path((root / "shard_out.txt").read_text(encoding="utf-8")).parent
+    assert folder.name.startswith("lhref-shard-") and not folder.exists()  # the shard's folder is gone
 
 
 def test_a_shard_that_dies_fails_every_test_it_did_not_report(tmp_path):
