@@ -5,7 +5,7 @@ some of the test modules to a second pytest process, the *shard*, as soon as the
 and runs the others itself. The shard writes each report as a JSON line; when this session reaches
 the first of the shard's tests (they run last here), it waits for each one's reports and passes them
 on as if the test had run here, so the progress marks, the failures, the summary counts and the exit
-status are those of one run. A test the shard never reports (it crashed, or could not select it)
+status are those of one run (its warnings too). A test the shard never reports (it crashed, or could not select it)
 fails here, with the end of the shard's log; so does a shard that exits with an error of its own.
 
 Whole modules move, never single tests, so a module's fixtures are set up in one process. Which
@@ -21,6 +21,7 @@ LHREF_TEST_SHARDS=2 splits whatever is collected, however little.
 
 from __future__ import annotations
 
+import builtins
 import json
 import os
 import shutil
@@ -28,6 +29,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import warnings
 from pathlib import Path
 
 import pytest
@@ -71,10 +73,10 @@ class Shard:
         self.out = self.folder / "reports.jsonl"
         self.out.touch()
         (self.folder / "ids.json").write_text(json.dumps(nodeids), encoding="utf-8")
-        self.nodeids = set(nodeids)
         self.reports: dict[str, list[dict]] = {}
         self.finished: set[str] = set()
         self.collect_errors: list[dict] = []
+        self.warnings: list[dict] = []  # not yet passed on
         self._buffer = b""
         self._offset = 0
         env = dict(os.environ, **{IDS_ENV: str(self.folder / "ids.json"), OUT_ENV: str(self.out)})
@@ -99,6 +101,8 @@ class Shard:
                 self.finished.add(entry["finish"])
             elif "collect_error" in entry:
                 self.collect_errors.append(entry["collect_error"])
+            elif "warning" in entry:
+                self.warnings.append(entry["warning"])
 
     def wait_for(self, nodeid: str) -> bool:
         """Wait until the shard has finished ``nodeid`` (True) or has ended without it (False)."""
@@ -210,8 +214,21 @@ def pytest_runtest_protocol(item, nextitem):
         item.ihook.pytest_runtest_logreport(report=TestReport(item.nodeid, item.location, {}, "failed", why, "call"))
     if item.nodeid == _last and not _lost:
         _check_the_shards_own_status(item)
+    _pass_on_warnings(config)
     item.ihook.pytest_runtest_logfinish(nodeid=item.nodeid, location=item.location)
     return True
+
+
+def _pass_on_warnings(config) -> None:
+    """Warnings are not reports: each is rebuilt from its text, category name and place, as pytest shows it."""
+    for w in _shard.warnings:
+        category = getattr(builtins, w["category"], None)
+        if not (isinstance(category, type) and issubclass(category, Warning)):
+            category = type(w["category"], (Warning,), {})  # a project's own category, by its name
+        message = warnings.WarningMessage(category(w["message"]), category, w["filename"], w["lineno"])
+        config.hook.pytest_warning_recorded.call_historic(kwargs={"warning_message": message, "when": w["when"],
+                                                                   "nodeid": w["nodeid"], "location": None})
+    _shard.warnings.clear()
 
 
 def _check_the_shards_own_status(item) -> None:
@@ -247,6 +264,13 @@ def pytest_runtest_logreport(report):
 def pytest_runtest_logfinish(nodeid, location):
     if os.environ.get(OUT_ENV):
         _write({"finish": nodeid})
+
+
+def pytest_warning_recorded(warning_message, when, nodeid, location):
+    if os.environ.get(OUT_ENV):
+        _write({"warning": {"message": str(warning_message.message), "category": warning_message.category.__name__,
+                            "filename": warning_message.filename, "lineno": warning_message.lineno, "when": when,
+                            "nodeid": nodeid}})
 
 
 def pytest_collectreport(report):

@@ -58,7 +58,7 @@ def ran(root: Path) -> dict[str, tuple[int, str]]:
 
 MIXED = ("import pytest\n\n"
          "def test_{m}_0():\n    ran('{m}_0')\n\n"
-         "def test_{m}_1():\n    ran('{m}_1')\n\n"
+         "def test_{m}_1():\n    ran('{m}_1')\n    import warnings; warnings.warn('warning from {m}')\n\n"
          "def test_{m}_bad():\n    ran('{m}_bad')\n    assert 1 == 2, 'message from {m}'\n\n"
          "def test_{m}_skip():\n    ran('{m}_skip')\n    pytest.skip('why')\n\n"
          "@pytest.mark.xfail(strict=True)\ndef test_{m}_xfail():\n    ran('{m}_xfail')\n    assert 0\n\n"
@@ -70,10 +70,11 @@ def test_a_split_run_runs_every_test_once_in_two_processes_and_reports_as_one_ru
     root = small_suite(tmp_path, {m: MIXED.format(m=m[5]) for m in MODULES})
     done = run(root)
     assert done.returncode == 1  # a failure, here or in the shard, fails the run
-    assert "4 failed, 8 passed, 4 skipped, 4 xfailed, 4 errors" in done.stdout
+    assert "4 failed, 8 passed, 4 skipped, 4 xfailed, 4 warnings, 4 errors" in done.stdout
     for m in MODULES:
         assert f"FAILED test_{m[5]}.py::test_{m[5]}_bad" in done.stdout and f"message from {m[5]}" in done.stdout
         assert f"ERROR test_{m[5]}.py::test_{m[5]}_error" in done.stdout and f"fixture of {m[5]}" in done.stdout
+        assert f"warning from {m[5]}" in done.stdout  # the shard's warnings are shown too
     where = ran(root)
     names = [f"{m[5]}_{t}" for m in MODULES for t in ("0", "1", "bad", "skip", "xfail")]
     assert sorted(where) == sorted(names) and len((root / "ran.txt").read_text().splitlines()) == len(names)
