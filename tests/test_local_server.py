@@ -117,6 +117,12 @@ def test_a_port_already_answering_is_refused(monkeypatch, tmp_path, fake_gguf):
 
 # ---- the real server -----------------------------------------------------------------------------------
 
+@pytest.fixture(autouse=True)
+def _temp_folder_of_the_commands(tmp_path, monkeypatch):
+    """The commands' servers write their default log (lhref-local-llm-PID.log) to the temp folder: this test's."""
+    monkeypatch.setenv("TMPDIR", str(tmp_path))
+
+
 def _lhref(*args, **kw):
     return subprocess.Popen([sys.executable, "-m", "reference", *args], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, **kw)
