@@ -4,7 +4,6 @@ The first tests replace the llama.cpp child with small Python servers that misbe
 (exit at once, never answer, ignore SIGTERM); the `real_llm` ones start the real server.
 """
 
-import os
 import re
 import signal
 import subprocess

@@ -43,12 +43,18 @@ def small_suite(root: Path, bodies: dict[str, str] | None = None) -> Path:
     return root
 
 
-def run(root: Path, *args: str, shards_env: str = "2", timeout: float = 120) -> subprocess.CompletedProcess:
-    env = dict(os.environ, LHREF_TEST_SHARDS=shards_env, PYTHONPATH=f"{HERE}{os.pathsep}{root}")
+def env_for(root: Path, switch: str) -> dict:
+    """The small suite's environment: the plugin importable, LHREF_TEST_SHARDS=``switch``, and none of the
+    variables that would make it think it is itself a shard (this suite may be running in one)."""
+    env = dict(os.environ, LHREF_TEST_SHARDS=switch, PYTHONPATH=f"{HERE}{os.pathsep}{root}")
     for name in (shards.IDS_ENV, shards.OUT_ENV):
         env.pop(name, None)
-    return subprocess.run([sys.executable, "-m", "pytest", "-q", *args], cwd=root, env=env, capture_output=True,
-                          text=True, timeout=timeout, stdin=subprocess.DEVNULL)
+    return env
+
+
+def run(root: Path, *args: str, shards_env: str = "2", timeout: float = 120) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "pytest", "-q", *args], cwd=root, env=env_for(root, shards_env),
+                          capture_output=True, text=True, timeout=timeout, stdin=subprocess.DEVNULL)
 
 
 def ran(root: Path) -> dict[str, tuple[int, str]]:
@@ -120,13 +126,11 @@ def test_keyword_selection_is_made_before_the_split(tmp_path):
 def test_ctrl_c_ends_both_processes(tmp_path):
     slow = {m: f"import time\n\ndef test_{m[5]}_slow():\n    ran('{m[5]}')\n    time.sleep(60)\n" for m in MODULES}
     root = small_suite(tmp_path, slow)
-    env = dict(os.environ, LHREF_TEST_SHARDS="2", PYTHONPATH=f"{HERE}{os.pathsep}{root}")
-    for name in (shards.IDS_ENV, shards.OUT_ENV):
-        env.pop(name, None)
     # A process group of its own, signalled as a terminal signals its foreground job; SIGINT at its default,
     # whatever this session inherited.
-    proc = subprocess.Popen([sys.executable, "-m", "pytest", "-q"], cwd=root, env=env, stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True,
+    proc = subprocess.Popen([sys.executable, "-m", "pytest", "-q"], cwd=root, env=env_for(root, "2"),
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                            start_new_session=True,
                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:
