@@ -231,7 +231,7 @@ def _reachable_values() -> list[str]:
     values = [SAMPLES[name] for name in plan_builtins()] + MORE_ITERATORS
     values += [f"math.{name}" for name in MathNamespace.members]
     values += [f"math.{name}(2, 1)" if name in ("atan2", "hypot", "isclose") else
-               f"math.dist([0], [1])" if name == "dist" else f"math.{name}" if name == "pi" else f"math.{name}(1)"
+               "math.dist([0], [1])" if name == "dist" else f"math.{name}" if name == "pi" else f"math.{name}(1)"
                for name in MathNamespace.members]
     for kind, names in METHODS.items():
         receiver = RECEIVERS.get(kind, "set([1, 2])")

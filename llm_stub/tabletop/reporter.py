@@ -350,7 +350,6 @@ def _look_line(slots, after, blocks):
 
 def _look_fixtures(slots, after, blocks):
     """Every fixture holds three blocks of three colours inside its L (the slots in its frame, a = the edge)."""
-    edge = _edge()
     for fx in of(after, "fixture"):
         ox, oy = xy(fx)
         reach = fx.get("extent", 0.0) + _TOL  # inside the wall's own outline, as the picture shows it
