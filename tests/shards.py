@@ -251,40 +251,41 @@ def pytest_sessionfinish(session, exitstatus):
 # --- in the shard ------------------------------------------------------------------------------------
 
 
+_config = None
+_out: str | None = None  # in the shard: the file its reports go to
+
+
+def pytest_configure(config):
+    global _config, _out
+    _config, _out = config, os.environ.get(OUT_ENV) or None
+
+
 def _write(entry: dict) -> None:
-    with open(os.environ[OUT_ENV], "a", encoding="utf-8") as out:
+    with open(_out, "a", encoding="utf-8") as out:
         out.write(json.dumps(entry) + "\n")
 
 
+def _serializable(report) -> dict:
+    return _config.hook.pytest_report_to_serializable(config=_config, report=report)
+
+
 def pytest_runtest_logreport(report):
-    if os.environ.get(OUT_ENV):
+    if _out:
         _write({"report": _serializable(report)})
 
 
 def pytest_runtest_logfinish(nodeid, location):
-    if os.environ.get(OUT_ENV):
+    if _out:
         _write({"finish": nodeid})
 
 
 def pytest_warning_recorded(warning_message, when, nodeid, location):
-    if os.environ.get(OUT_ENV):
+    if _out:
         _write({"warning": {"message": str(warning_message.message), "category": warning_message.category.__name__,
                             "filename": warning_message.filename, "lineno": warning_message.lineno, "when": when,
                             "nodeid": nodeid}})
 
 
 def pytest_collectreport(report):
-    if os.environ.get(OUT_ENV) and report.failed:
+    if _out and report.failed:
         _write({"collect_error": _serializable(report)})
-
-
-_config = None
-
-
-def pytest_configure(config):
-    global _config
-    _config = config
-
-
-def _serializable(report) -> dict:
-    return _config.hook.pytest_report_to_serializable(config=_config, report=report)

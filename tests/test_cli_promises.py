@@ -3,6 +3,7 @@ failure is one stderr line, progress and notes only on a terminal or with --prog
 never a result, every writer keeps its old file on Ctrl-C and SIGTERM, and paths that collide or values out of
 range are refused before any work. Each case runs `lhref` in a subprocess."""
 
+from http.client import parse_headers
 import json
 import os
 import signal
@@ -199,20 +200,10 @@ def test_tta_refuses_an_output_on_the_replayed_recording_and_two_outputs_on_one_
 def read_whole_request(conn: socket.socket) -> None:
     """Read the request to the end of its body. Closing a socket with unread bytes sends a reset, and a reset
     can overtake the reply: the client would report a dropped connection instead of the reply's fault."""
-    data = b""
-    while b"\r\n\r\n" not in data:
-        chunk = conn.recv(65536)
-        if not chunk:
-            return
-        data += chunk
-    head, _, body = data.partition(b"\r\n\r\n")
-    length = next((int(line.split(b":", 1)[1]) for line in head.split(b"\r\n")
-                   if line.lower().startswith(b"content-length:")), 0)
-    while len(body) < length:
-        chunk = conn.recv(65536)
-        if not chunk:
-            return
-        body += chunk
+    with conn.makefile("rb") as request:
+        request.readline()  # the request line
+        headers = parse_headers(request)
+        request.read(int(headers.get("Content-Length") or 0))
 
 
 class RawServer:
